@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(citylod VERSION 0.1.0 LANGUAGES C CXX)
+
+option(CITYLOD_BUILD_TESTS "Build the GoogleTest suites (unit, gl, e2e)" ON)
+option(CITYLOD_BUILD_TOOLS "Build the citylod command-line tool" ON)
+option(CITYLOD_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CITYLOD_WERROR "Treat warnings in citylod's own code as errors" ON)
+set(CITYLOD_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the third-party sample data and conformance suites (tests skip when absent)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_program(CITYLOD_CCACHE ccache)
+if(CITYLOD_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CITYLOD_CCACHE}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CITYLOD_CCACHE}")
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(CitylodTarget)
+include(EmbedShaders)
+
+# All dependencies are Debian packages; tools/run installs them.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+
+add_subdirectory(engine)
+add_subdirectory(preprocess)
+if(CITYLOD_BUILD_TOOLS)
+  add_subdirectory(tools/citylod)
+endif()
+if(CITYLOD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

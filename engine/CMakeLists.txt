@@ -1,0 +1,46 @@
+# citylod::core: value types, file and image I/O, glTF scene reading. No GL.
+add_library(citylod_core
+  src/core/Result.cpp
+  src/core/FileIo.cpp
+  src/core/Image.cpp
+  src/core/Scene.cpp
+  src/core/TestScenes.cpp
+  src/core/GltfSceneReader.cpp
+)
+add_library(citylod::core ALIAS citylod_core)
+citylod_target(citylod_core)
+target_include_directories(citylod_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(citylod_core
+  PUBLIC glm::glm spdlog::spdlog
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json)
+target_compile_definitions(citylod_core PUBLIC GLM_FORCE_XYZW_ONLY)
+
+# citylod::engine: platforms (EGL headless, GLFW), the GL layer, the renderer.
+add_library(citylod_engine
+  src/gl/Buffer.cpp
+  src/gl/VertexArray.cpp
+  src/gl/Texture.cpp
+  src/gl/Framebuffer.cpp
+  src/gl/Program.cpp
+  src/gl/TimerQuery.cpp
+  src/gl/Debug.cpp
+  src/platform/GlContextInfo.cpp
+  src/platform/EglHeadlessPlatform.cpp
+  src/platform/GlfwWindowPlatform.cpp
+  src/render/Camera.cpp
+  src/render/Renderer.cpp
+  src/render/Stats.cpp
+)
+add_library(citylod::engine ALIAS citylod_engine)
+citylod_target(citylod_engine)
+target_include_directories(citylod_engine
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(citylod_engine
+  PUBLIC citylod::core
+  PRIVATE PkgConfig::EPOXY PkgConfig::EGL glfw Threads::Threads)
+
+file(GLOB CITYLOD_SHADERS CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag ${CMAKE_SOURCE_DIR}/shaders/*.geom
+  ${CMAKE_SOURCE_DIR}/shaders/*.comp)
+citylod_embed_shaders(citylod_engine ${CITYLOD_SHADERS})

@@ -1,0 +1,19 @@
+#pragma once
+// Whole-file reads and atomic writes. Every file citylod writes goes through writeFileAtomic (temp file in
+// the same folder, then rename), so an interrupted job never leaves a truncated output behind.
+
+#include "citylod/core/Result.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace citylod {
+
+Result<std::vector<std::uint8_t>> readFileBytes(const std::filesystem::path& path);
+Result<void> writeFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
+Result<void> writeFileAtomic(const std::filesystem::path& path, std::string_view text);
+
+} // namespace citylod

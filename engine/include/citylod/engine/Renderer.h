@@ -1,0 +1,79 @@
+#pragma once
+// Renderer: draws uploaded models with lit, textured shading, a sky gradient and distance fog, into the
+// platform's framebuffer. GPU-side models are opaque handles; everything here runs on the GL thread.
+//
+// Per frame: beginFrame() clears and draws the sky, draw() adds models, endFrame() returns the statistics
+// (CPU time of the draw calls, GPU time from a timer query a few frames late, triangles, draws).
+
+#include "citylod/core/Result.h"
+#include "citylod/core/Scene.h"
+#include "citylod/engine/Camera.h"
+#include "citylod/engine/Platform.h"
+
+#include <memory>
+#include <optional>
+
+namespace citylod {
+
+struct RenderSettings {
+    glm::vec3 sunDirection = glm::normalize(glm::vec3(0.35f, -0.55f, 0.76f));  // towards the sun, world frame
+    glm::vec3 horizonColor{0.78f, 0.85f, 0.93f};  // linear; also the fog colour
+    glm::vec3 zenithColor{0.30f, 0.50f, 0.82f};
+    float fogDensity = 0.0f;  // per metre; 0 disables fog (exponential-squared falloff)
+    bool wireframe = false;
+    bool cullBackFaces = true;  // per material: doubleSided materials are never culled
+    bool textures = true;       // false draws every material in its flat colour
+};
+
+struct FrameStats {
+    double cpuMs = 0.0;                // CPU time between beginFrame and endFrame
+    std::optional<double> gpuMs;       // GPU time of an earlier frame, when its query has finished
+    std::size_t triangles = 0;
+    std::size_t draws = 0;
+};
+
+// A scene in GPU memory: one vertex array per primitive, textures with full mip chains.
+class GpuModel {
+public:
+    GpuModel();
+    ~GpuModel();
+    GpuModel(GpuModel&&) noexcept;
+    GpuModel& operator=(GpuModel&&) noexcept;
+    GpuModel(const GpuModel&) = delete;
+    GpuModel& operator=(const GpuModel&) = delete;
+
+    std::size_t triangleCount() const;
+    std::size_t gpuBytes() const;
+    const Box3& bounds() const;
+
+    struct Impl;
+    Impl& impl() { return *impl_; }
+    const Impl& impl() const { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+class Renderer {
+public:
+    static Result<Renderer> create();
+    Renderer(Renderer&&) noexcept;
+    Renderer& operator=(Renderer&&) noexcept;
+    ~Renderer();
+
+    // Uploads a scene. Materials whose texture is empty draw flat (the reader already warned).
+    GpuModel upload(const Scene& scene) const;
+
+    void beginFrame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings);
+    void draw(const GpuModel& model);
+    FrameStats endFrame();
+    // Waits for the GPU to finish and returns the GPU time of every frame still in flight, newest last.
+    std::optional<double> finishAndCollectGpuTime();
+
+private:
+    Renderer();
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace citylod

@@ -1,0 +1,32 @@
+#pragma once
+// What a GpuModel holds: GL objects per primitive and per texture. Internal to the renderer.
+
+#include "../gl/Buffer.h"
+#include "../gl/Texture.h"
+#include "../gl/VertexArray.h"
+#include "citylod/engine/Renderer.h"
+
+#include <vector>
+
+namespace citylod {
+
+struct GpuPrimitive {
+    gl::VertexArray vao;
+    gl::Buffer vertices;  // interleaved position(3) normal(3) uv(2) floats
+    gl::Buffer indices;   // uint32
+    GLsizei indexCount = 0;
+    glm::dvec3 origin{0.0};
+    glm::vec4 baseColor{1.0f};
+    int texture = -1;  // index into GpuModel::Impl::textures
+    bool doubleSided = false;
+};
+
+struct GpuModel::Impl {
+    std::vector<GpuPrimitive> primitives;
+    std::vector<gl::Texture> textures;
+    std::size_t triangles = 0;
+    std::size_t bytes = 0;
+    Box3 bounds;
+};
+
+} // namespace citylod

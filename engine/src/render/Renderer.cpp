@@ -1,0 +1,183 @@
+#include "citylod/engine/Renderer.h"
+
+#include "../gl/Program.h"
+#include "../gl/TimerQuery.h"
+#include "GpuModelImpl.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <chrono>
+
+namespace citylod {
+
+GpuModel::GpuModel() : impl_(std::make_unique<Impl>()) {}
+GpuModel::~GpuModel() = default;
+GpuModel::GpuModel(GpuModel&&) noexcept = default;
+GpuModel& GpuModel::operator=(GpuModel&&) noexcept = default;
+std::size_t GpuModel::triangleCount() const { return impl_->triangles; }
+std::size_t GpuModel::gpuBytes() const { return impl_->bytes; }
+const Box3& GpuModel::bounds() const { return impl_->bounds; }
+
+struct Renderer::Impl {
+    gl::Program mesh;
+    gl::Program sky;
+    gl::VertexArray emptyVao;  // core profile needs a VAO bound even for attribute-less draws
+    gl::GpuTimer timer;
+    glm::dmat4 rotationView{1.0};
+    glm::mat4 projection{1.0f};
+    glm::dvec3 eye{0.0};
+    RenderSettings settings;
+    FrameStats stats;
+    std::chrono::steady_clock::time_point frameStart;
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+Renderer::~Renderer() = default;
+
+Result<Renderer> Renderer::create() {
+    Renderer r;
+    auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"});
+    if (!mesh) return mesh.error();
+    auto sky = gl::Program::fromEmbedded({"sky.vert", "sky.frag"});
+    if (!sky) return sky.error();
+    r.impl_->mesh = std::move(*mesh);
+    r.impl_->sky = std::move(*sky);
+    r.impl_->mesh.set("uTexture", 0);
+    r.impl_->emptyVao = gl::VertexArray::create();
+    r.impl_->timer = gl::GpuTimer::create();
+    return r;
+}
+
+GpuModel Renderer::upload(const Scene& scene) const {
+    GpuModel model;
+    auto& m = model.impl();
+    std::vector<int> textureSlot(scene.textures.size(), -1);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        if (scene.textures[i].image.empty()) continue;
+        textureSlot[i] = int(m.textures.size());
+        m.textures.push_back(gl::Texture::fromImage(scene.textures[i].image));
+        // Full mip chain is 4/3 of the base level.
+        m.bytes += std::size_t(scene.textures[i].image.width) * scene.textures[i].image.height * 4 * 4 / 3;
+    }
+    for (const MeshPrimitive& p : scene.primitives) {
+        if (p.indices.empty() || p.positions.empty()) continue;
+        std::vector<float> interleaved;
+        interleaved.reserve(p.positions.size() * 8);
+        for (std::size_t i = 0; i < p.positions.size(); ++i) {
+            const glm::vec3 n = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
+            const glm::vec2 uv = i < p.uvs.size() ? p.uvs[i] : glm::vec2(0.0f);
+            interleaved.insert(interleaved.end(), {p.positions[i].x, p.positions[i].y, p.positions[i].z, n.x, n.y,
+                                                   n.z, uv.x, uv.y});
+        }
+        GpuPrimitive g;
+        g.vertices = gl::Buffer::fromSpan(std::span<const float>(interleaved));
+        g.indices = gl::Buffer::fromSpan(std::span<const std::uint32_t>(p.indices));
+        g.vao = gl::VertexArray::create();
+        const GLsizei stride = 8 * sizeof(float);
+        g.vao.attribute(0, 0, g.vertices, 3, stride, 0);
+        g.vao.attribute(1, 0, g.vertices, 3, stride, 3 * sizeof(float));
+        g.vao.attribute(2, 0, g.vertices, 2, stride, 6 * sizeof(float));
+        g.vao.elements(g.indices);
+        g.indexCount = GLsizei(p.indices.size());
+        g.origin = p.origin;
+        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
+            const Material& mat = scene.materials[std::size_t(p.material)];
+            g.baseColor = mat.baseColor;
+            g.doubleSided = mat.doubleSided;
+            if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty())
+                g.texture = textureSlot[std::size_t(mat.texture)];
+        } else {
+            g.baseColor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+        }
+        m.bytes += g.vertices.size() + g.indices.size();
+        m.triangles += p.triangleCount();
+        m.primitives.push_back(std::move(g));
+    }
+    m.bounds = scene.bounds;
+    return model;
+}
+
+void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings) {
+    Impl& s = *impl_;
+    s.frameStart = std::chrono::steady_clock::now();
+    s.stats = FrameStats{};
+    s.settings = settings;
+    s.eye = camera.eye;
+    s.rotationView = camera.rotationView();
+    const double aspect = extent.height > 0 ? double(extent.width) / extent.height : 1.0;
+    const glm::dmat4 projection = camera.projection(aspect);
+    s.projection = glm::mat4(projection);
+    s.timer.begin();
+
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, extent.width, extent.height);
+    glDisable(GL_SCISSOR_TEST);
+    glDepthMask(GL_TRUE);
+    glClearDepth(1.0);
+    glClearStencil(0);
+    glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+    // Sky: depth test off, no depth writes; the geometry drawn afterwards covers it.
+    glDisable(GL_DEPTH_TEST);
+    glDepthMask(GL_FALSE);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    s.sky.use();
+    s.sky.set("uInverseViewProjection", glm::mat4(glm::inverse(projection * s.rotationView)));
+    s.sky.set("uHorizonColor", settings.horizonColor);
+    s.sky.set("uZenithColor", settings.zenithColor);
+    s.emptyVao.bind();
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glFrontFace(GL_CCW);
+    glPolygonMode(GL_FRONT_AND_BACK, settings.wireframe ? GL_LINE : GL_FILL);
+    s.mesh.use();
+    s.mesh.set("uProjection", s.projection);
+    s.mesh.set("uSunDirection", settings.sunDirection);
+    s.mesh.set("uHorizonColor", settings.horizonColor);
+    s.mesh.set("uZenithColor", settings.zenithColor);
+    s.mesh.set("uFogDensity", settings.fogDensity);
+}
+
+void Renderer::draw(const GpuModel& model) {
+    Impl& s = *impl_;
+    const auto& m = model.impl();
+    for (const GpuPrimitive& p : m.primitives) {
+        // Camera-relative: the translation origin - eye is formed in double, then rounded once.
+        const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
+        s.mesh.set("uModelView", glm::mat4(modelView));
+        s.mesh.set("uBaseColor", p.baseColor);
+        const bool textured = s.settings.textures && p.texture >= 0;
+        s.mesh.set("uHasTexture", textured ? 1 : 0);
+        if (textured) m.textures[std::size_t(p.texture)].bind(0);
+        if (s.settings.cullBackFaces && !p.doubleSided) glEnable(GL_CULL_FACE);
+        else glDisable(GL_CULL_FACE);
+        p.vao.bind();
+        glDrawElements(GL_TRIANGLES, p.indexCount, GL_UNSIGNED_INT, nullptr);
+        s.stats.triangles += std::size_t(p.indexCount) / 3;
+        ++s.stats.draws;
+    }
+}
+
+FrameStats Renderer::endFrame() {
+    Impl& s = *impl_;
+    s.timer.end();
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    glBindVertexArray(0);
+    s.stats.gpuMs = s.timer.collect(false);
+    s.stats.cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s.frameStart).count();
+    return s.stats;
+}
+
+std::optional<double> Renderer::finishAndCollectGpuTime() {
+    glFinish();
+    std::optional<double> last;
+    while (auto t = impl_->timer.collect(true)) last = t;
+    return last;
+}
+
+} // namespace citylod

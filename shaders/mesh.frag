@@ -1,0 +1,33 @@
+#version 450 core
+// Lambert sun + hemisphere ambient, texture times base colour, exponential-squared distance fog.
+// Lighting is computed in linear space and encoded to sRGB at the end (textures are sRGB-decoded on fetch).
+in vec3 vNormal;
+in vec2 vUv;
+in vec3 vViewPos;
+
+uniform vec4 uBaseColor;
+uniform bool uHasTexture;
+uniform sampler2D uTexture;
+uniform vec3 uSunDirection;
+uniform vec3 uHorizonColor;
+uniform vec3 uZenithColor;
+uniform float uFogDensity;
+
+out vec4 fragColor;
+
+void main() {
+    vec3 n = normalize(vNormal);
+    if (!gl_FrontFacing) n = -n;
+    vec4 albedo = uBaseColor;
+    if (uHasTexture) albedo *= texture(uTexture, vUv);
+    float sun = max(dot(n, uSunDirection), 0.0);
+    // Sky light from above, bounce light from the ground, both nearly neutral so surface colours read
+    // true; a weak fill from the side opposite the sun keeps shadowed facades legible.
+    vec3 ambient = mix(vec3(0.30, 0.29, 0.27), vec3(0.42, 0.45, 0.50), 0.5 + 0.5 * n.z);
+    float fill = max(dot(n, -normalize(vec3(uSunDirection.xy, 0.0))), 0.0) * 0.12;
+    vec3 color = albedo.rgb * (ambient + fill + vec3(1.0, 0.97, 0.92) * sun * 0.75);
+    float d = length(vViewPos) * uFogDensity;
+    float fog = 1.0 - exp(-d * d);
+    color = mix(color, uHorizonColor, clamp(fog, 0.0, 1.0));
+    fragColor = vec4(pow(color, vec3(1.0 / 2.2)), 1.0);
+}

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Helpers shared by all suites: image comparison with golden files, process runner, data paths.
+add_library(citylod_test_support STATIC support/ImageCompare.cpp support/RunProcess.cpp)
+citylod_target(citylod_test_support)
+target_include_directories(citylod_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(citylod_test_support PUBLIC citylod::core GTest::gtest)
+target_compile_definitions(citylod_test_support PRIVATE
+  CITYLOD_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  CITYLOD_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+  CITYLOD_SHARED_DATA="${CITYLOD_SHARED_DATA}"
+  CITYLOD_EXE="$<$<TARGET_EXISTS:citylod>:$<TARGET_FILE:citylod>>")
+
+# citylod_test_suite(<name> LABEL <label> SOURCES ... [LIBS ...])
+function(citylod_test_suite name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  citylod_target(${name})
+  target_link_libraries(${name} PRIVATE citylod_test_support GTest::gtest_main ${T_LIBS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+citylod_test_suite(citylod_unit_tests LABEL unit
+  SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
+          unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
+  LIBS citylod::engine)
+target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+
+citylod_test_suite(citylod_gl_tests LABEL gl
+  SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp
+  LIBS citylod::engine PkgConfig::EPOXY)
+target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+
+if(TARGET citylod)
+  citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp)
+  add_dependencies(citylod_e2e_tests citylod)
+endif()

@@ -1,0 +1,157 @@
+// End-to-end: the citylod executable as a user runs it. Bad input must give one clear line on stderr
+// and exit code 2; no crash (these also run under the sanitizer build).
+
+#include "ImageCompare.h"
+#include "RunProcess.h"
+#include "citylod/core/FileIo.h"
+#include "citylod/core/Image.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace citylod;
+using namespace citylod::test;
+namespace fs = std::filesystem;
+
+namespace {
+ProcessResult runCitylod(std::vector<std::string> args, ProcessOptions o = {}) {
+    args.insert(args.begin(), citylodExe());
+    o.env.emplace("DISPLAY", std::nullopt);
+    o.env.emplace("WAYLAND_DISPLAY", std::nullopt);
+    return runProcess(args, o);
+}
+
+// Under the sanitizer build, Mesa's driver leaks a few bytes from a module it unloads at exit, which
+// LeakSanitizer cannot attribute (and so cannot suppress). Runs that create a GL context turn leak
+// checking off; address and UB checks stay on, and every bad-input run keeps leak checking.
+ProcessOptions withGlContext() {
+    ProcessOptions o;
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
+    return o;
+}
+
+void expectBadInput(const ProcessResult& r, const std::string& mustMention) {
+    EXPECT_EQ(r.exitCode, 2) << "stderr: " << r.err;
+    EXPECT_EQ(r.signal, 0);
+    const auto errLines = lines(r.err);
+    ASSERT_EQ(errLines.size(), 1u) << "expected exactly one line on stderr, got:\n" << r.err;
+    EXPECT_NE(errLines[0].find("error"), std::string::npos) << errLines[0];
+    EXPECT_NE(errLines[0].find(mustMention), std::string::npos) << errLines[0];
+}
+} // namespace
+
+TEST(Cli, HelpExplainsEveryCommand) {
+    auto r = runCitylod({"--help"});
+    EXPECT_EQ(r.exitCode, 0);
+    for (const char* cmd : {"render", "view", "inspect"}) {
+        EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+        auto sub = runCitylod({cmd, "--help"});
+        EXPECT_EQ(sub.exitCode, 0) << cmd;
+        EXPECT_NE(sub.out.find("Usage"), std::string::npos) << cmd;
+    }
+}
+
+TEST(Cli, UnknownOptionIsBadInput) {
+    auto r = runCitylod({"render", "--no-such-option"});
+    EXPECT_EQ(r.exitCode, 2);
+}
+
+TEST(Cli, RenderBuiltinWritesPngAndTimings) {
+    const fs::path out = fs::path(testOutputDir()) / "cli-boxes.png";
+    fs::remove(out);
+    auto r = runCitylod({"render", "builtin:boxes", "--out", out.string(), "--width", "200", "--height", "120",
+                         "--frames", "3"},
+                        withGlContext());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("frame time over 3 frames"), std::string::npos) << r.out;
+    auto img = loadImage(out);
+    ASSERT_TRUE(img.ok());
+    EXPECT_EQ(img->width, 200);
+    EXPECT_EQ(img->height, 120);
+}
+
+TEST(Cli, RenderRailwayShowsTexturedScene) {
+    CITYLOD_REQUIRE_SHARED_FILE(path, "gltf/railway-textured/railway.glb");
+    const fs::path out = fs::path(testOutputDir()) / "cli-railway.png";
+    auto r = runCitylod({"render", path, "--out", out.string(), "--width", "320", "--height", "180"}, withGlContext());
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("26797 triangles"), std::string::npos) << r.out;
+    auto img = loadImage(out, 4);
+    ASSERT_TRUE(img.ok());
+    // Not just sky: some pixels are strongly coloured (the water and the textured hills).
+    int colourful = 0;
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x) {
+            const auto* p = img->at(x, y);
+            if (std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 60) ++colourful;
+        }
+    EXPECT_GT(colourful, 200);
+}
+
+TEST(Cli, MissingFileIsOneLineAndExit2) {
+    expectBadInput(runCitylod({"render", "/nonexistent/city.glb", "--out", testOutputDir() + "/x.png"}),
+                   "/nonexistent/city.glb");
+}
+
+TEST(Cli, NonGltfFileIsOneLineAndExit2) {
+    const fs::path notGltf = fs::path(testOutputDir()) / "not-a-model.glb";
+    ASSERT_TRUE(writeFileAtomic(notGltf, std::string_view("This is a README, not a model.\n")).ok());
+    expectBadInput(runCitylod({"render", notGltf.string(), "--out", testOutputDir() + "/x.png"}), "not a glTF");
+}
+
+TEST(Cli, TruncatedGlbIsOneLineAndExit2) {
+    CITYLOD_REQUIRE_SHARED_FILE(path, "gltf/railway-textured/railway.glb");
+    auto bytes = readFileBytes(path);
+    ASSERT_TRUE(bytes.ok());
+    bytes->resize(bytes->size() / 2);
+    const fs::path cut = fs::path(testOutputDir()) / "railway-truncated.glb";
+    ASSERT_TRUE(writeFileAtomic(cut, *bytes).ok());
+    expectBadInput(runCitylod({"render", cut.string(), "--out", testOutputDir() + "/x.png"}), "truncated");
+}
+
+TEST(Cli, OutOfRangeAccessorIsOneLineAndExit2) {
+    CITYLOD_REQUIRE_SHARED_FILE(path, "gltf/cesium-native-gltf/CesiumGltfContent/cubeSomeBadIndices.glb");
+    expectBadInput(runCitylod({"render", path, "--out", testOutputDir() + "/x.png"}), "out of range");
+}
+
+TEST(Cli, InspectPrintsCountsAsTableAndJson) {
+    CITYLOD_REQUIRE_SHARED_FILE(path, "gltf/railway-textured/railway.glb");
+    auto table = runCitylod({"inspect", path});
+    ASSERT_EQ(table.exitCode, 0) << table.err;
+    EXPECT_NE(table.out.find("26797"), std::string::npos);
+    EXPECT_NE(table.out.find("28 loaded, 0 missing"), std::string::npos) << table.out;
+    auto json = runCitylod({"inspect", path, "--json"});
+    ASSERT_EQ(json.exitCode, 0);
+    EXPECT_NE(json.out.find("\"triangles\": 26797"), std::string::npos) << json.out;
+}
+
+TEST(Cli, ViewWithoutDisplaySaysSo) {
+    auto r = runCitylod({"view", "builtin:boxes"});
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("no display"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ViewUnderXvfbTakesAScreenshot) {
+    if (!fs::exists("/usr/bin/xvfb-run")) GTEST_SKIP() << "xvfb-run not installed (apt-get install xvfb xauth)";
+    const fs::path shot = fs::path(testOutputDir()) / "view-xvfb.png";
+    fs::remove(shot);
+    ProcessOptions o = withGlContext();
+    o.timeoutSeconds = 120;
+    auto r = runProcess({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 800x600x24", citylodExe(), "view",
+                         "builtin:boxes", "--width", "320", "--height", "240", "--frames", "5", "--screenshot",
+                         shot.string()},
+                        o);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto img = loadImage(shot, 4);
+    ASSERT_TRUE(img.ok());
+    EXPECT_EQ(img->width, 320);
+    // The builtin scene's checker ground is green: some clearly green pixels must be there.
+    int green = 0;
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x)
+            if (img->at(x, y)[1] > img->at(x, y)[0] + 20 && img->at(x, y)[1] > img->at(x, y)[2] + 20) ++green;
+    EXPECT_GT(green, 100);
+}

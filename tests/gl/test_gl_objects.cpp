@@ -1,0 +1,99 @@
+#include "GlTestContext.h"
+#include "gl/Buffer.h"
+#include "gl/Framebuffer.h"
+#include "gl/Program.h"
+#include "gl/Texture.h"
+#include "gl/TimerQuery.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+
+using namespace citylod;
+
+TEST(GlObjects, BufferHoldsWhatWasUploaded) {
+    CITYLOD_REQUIRE_GL();
+    const std::array<float, 4> data{1.0f, 2.0f, 3.0f, 4.0f};
+    auto b = gl::Buffer::fromSpan(std::span<const float>(data));
+    ASSERT_NE(b.id(), 0u);
+    EXPECT_EQ(b.size(), sizeof data);
+    std::array<float, 4> back{};
+    glGetNamedBufferSubData(b.id(), 0, sizeof back, back.data());
+    EXPECT_EQ(back, data);
+    const std::array<float, 1> patch{9.0f};
+    b.update(sizeof(float), std::as_bytes(std::span(patch)));
+    glGetNamedBufferSubData(b.id(), 0, sizeof back, back.data());
+    EXPECT_EQ(back[1], 9.0f);
+}
+
+TEST(GlObjects, MovedFromObjectsOwnNothing) {
+    // Move-only ownership: after a move exactly one owner deletes the name.
+    CITYLOD_REQUIRE_GL();
+    auto a = gl::Buffer::create({}, 16);
+    const GLuint id = a.id();
+    gl::Buffer b = std::move(a);
+    EXPECT_EQ(a.id(), 0u);  // NOLINT(bugprone-use-after-move): checking the moved-from state is the point
+    EXPECT_EQ(b.id(), id);
+    EXPECT_TRUE(glIsBuffer(id));
+    { gl::Buffer c = std::move(b); }
+    EXPECT_FALSE(glIsBuffer(id));  // deleted once, by the last owner
+}
+
+TEST(GlObjects, TextureHasAFullMipChain) {
+    CITYLOD_REQUIRE_GL();
+    const Image img = makeImage(64, 16, 3, 128);
+    auto t = gl::Texture::fromImage(img);
+    ASSERT_NE(t.id(), 0u);
+    EXPECT_EQ(t.levels(), 7);  // 64, 32, 16, 8, 4, 2, 1
+    GLint w = 0;
+    glGetTextureLevelParameteriv(t.id(), 6, GL_TEXTURE_WIDTH, &w);
+    EXPECT_EQ(w, 1);
+}
+
+TEST(GlObjects, ShaderCompileErrorNamesFileAndLine) {
+    CITYLOD_REQUIRE_GL();
+    auto p = gl::Program::fromSources({{GL_FRAGMENT_SHADER, "shaders/broken.frag",
+                                        "#version 450 core\nout vec4 c;\nvoid main() {\n  c = undefinedThing;\n}\n"}});
+    ASSERT_FALSE(p.ok());
+    EXPECT_EQ(p.error().code, ErrorCode::Gl);
+    EXPECT_NE(p.error().message.find("shaders/broken.frag:4:"), std::string::npos) << p.error().message;
+}
+
+TEST(GlObjects, EmbeddedShadersCompile) {
+    CITYLOD_REQUIRE_GL();
+    auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"});
+    EXPECT_TRUE(mesh.ok()) << (mesh.ok() ? "" : mesh.error().message);
+    auto missing = gl::Program::fromEmbedded({"nope.vert"});
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().message.find("nope.vert"), std::string::npos);
+}
+
+TEST(GlObjects, FramebufferRejectsAbsurdSizes) {
+    CITYLOD_REQUIRE_GL();
+    EXPECT_FALSE(gl::Framebuffer::create(0, 10).ok());
+    EXPECT_FALSE(gl::Framebuffer::create(100000, 10).ok());
+    auto fb = gl::Framebuffer::create(32, 16, 4);
+    ASSERT_TRUE(fb.ok()) << fb.error().message;
+    glBindFramebuffer(GL_FRAMEBUFFER, fb->id());
+    glViewport(0, 0, 32, 16);
+    glClearColor(0.0f, 0.0f, 1.0f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const Image img = fb->readPixels();  // resolves the multisampled colour first
+    EXPECT_EQ(img.width, 32);
+    EXPECT_EQ(img.at(5, 5)[2], 255);
+}
+
+TEST(GlObjects, TimerQueryMeasuresSomething) {
+    CITYLOD_REQUIRE_GL();
+    auto timer = gl::GpuTimer::create();
+    for (int i = 0; i < 3; ++i) {
+        timer.begin();
+        glClear(GL_COLOR_BUFFER_BIT);
+        timer.end();
+    }
+    glFinish();
+    auto t = timer.collect(true);
+    ASSERT_TRUE(t.has_value());
+    EXPECT_GE(*t, 0.0);
+    EXPECT_LT(*t, 10000.0);
+}

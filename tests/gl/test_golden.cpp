@@ -1,0 +1,150 @@
+// Golden-image tests: fixed cameras, tolerances (never exact pixels), plus colour statistics so that a
+// broken texture path or depth test fails even if someone refreshed the golden images carelessly.
+
+#include "GlTestContext.h"
+#include "ImageCompare.h"
+#include "citylod/core/GltfSceneReader.h"
+#include "citylod/core/TestScenes.h"
+#include "citylod/engine/Renderer.h"
+#include "gl/Framebuffer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace citylod;
+
+namespace {
+
+Image render(const Scene& scene, const Camera& camera, int width, int height, const RenderSettings& settings = {}) {
+    auto fb = gl::Framebuffer::create(width, height);
+    EXPECT_TRUE(fb.ok());
+    auto renderer = Renderer::create();
+    EXPECT_TRUE(renderer.ok()) << (renderer.ok() ? "" : renderer.error().message);
+    if (!fb || !renderer) return {};
+    GpuModel model = renderer->upload(scene);
+    renderer->beginFrame(fb->id(), {width, height}, camera, settings);
+    renderer->draw(model);
+    renderer->endFrame();
+    return fb->readPixels();
+}
+
+glm::ivec2 project(const Camera& c, int w, int h, const glm::dvec3& p) {
+    const glm::dvec4 clip = c.projection(double(w) / h) * c.view() * glm::dvec4(p, 1.0);
+    const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
+    return {int((ndc.x * 0.5 + 0.5) * w), int((1.0 - (ndc.y * 0.5 + 0.5)) * h)};
+}
+
+struct PatchStats {
+    glm::dvec3 mean{0.0};
+    double lumaStdDev = 0.0;
+};
+
+PatchStats patch(const Image& img, glm::ivec2 centre, int radius) {
+    PatchStats s;
+    double sum = 0, sum2 = 0, n = 0;
+    for (int y = centre.y - radius; y <= centre.y + radius; ++y)
+        for (int x = centre.x - radius; x <= centre.x + radius; ++x) {
+            if (x < 0 || y < 0 || x >= img.width || y >= img.height) continue;
+            const std::uint8_t* p = img.at(x, y);
+            s.mean += glm::dvec3(p[0], p[1], p[2]);
+            const double l = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+            sum += l;
+            sum2 += l * l;
+            ++n;
+        }
+    if (n > 0) {
+        s.mean /= n;
+        s.lumaStdDev = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+    }
+    return s;
+}
+
+// Looks along the line from the white tower through the brick box, so the tower (drawn last) stands
+// right behind the brick box: without a depth test the tower would paint over it.
+Camera boxesCamera() {
+    Camera c;
+    c.eye = {-30.5, -22.5, 7.0};
+    c.target = {-0.5, -0.5, 5.0};
+    c.nearPlane = 1.0;
+    c.farPlane = 200.0;
+    return c;
+}
+
+constexpr int kW = 320, kH = 240;
+
+} // namespace
+
+TEST(Golden, BoxesSceneMatchesGolden) {
+    CITYLOD_REQUIRE_GL();
+    const Image img = render(makeBoxesScene(), boxesCamera(), kW, kH);
+    ASSERT_FALSE(img.empty());
+    EXPECT_TRUE(test::matchesGolden(img, "boxes", test::ImageTolerance{24, 0.01, 1.5}));
+}
+
+TEST(Golden, BoxesShowTexturesAndDepthOrder) {
+    CITYLOD_REQUIRE_GL();
+    const Scene scene = makeBoxesScene();
+    const Camera cam = boxesCamera();
+    const Image textured = render(scene, cam, kW, kH);
+    RenderSettings flat;
+    flat.textures = false;
+    const Image untextured = render(scene, cam, kW, kH, flat);
+    ASSERT_FALSE(textured.empty());
+    (void)writePng(test::testOutputDir() + "/boxes-textured.png", textured);
+    (void)writePng(test::testOutputDir() + "/boxes-untextured.png", untextured);
+
+    // A point on the brick box's sunlit south face, with the white tower right behind it along the
+    // view ray: brick red (the material is white, so red can only come from the texture), and the tower
+    // must not show through (depth test).
+    const glm::ivec2 brickPixel = project(cam, kW, kH, {-6.0, -10.0, 4.5});
+    const PatchStats brick = patch(textured, brickPixel, 2);
+    EXPECT_GT(brick.mean.x, brick.mean.y + 30.0) << "brick face is not brick-red: texture or depth broken";
+    const PatchStats brickFlat = patch(untextured, brickPixel, 2);
+    EXPECT_LT(std::abs(brickFlat.mean.x - brickFlat.mean.y), 15.0) << "flat brick material should be grey";
+
+    // Ground in front of the boxes: the checker texture gives strong local contrast; flat ground none.
+    const glm::ivec2 groundPixel = project(cam, kW, kH, {-16.0, -17.0, 0.0});
+    EXPECT_GT(patch(textured, groundPixel, 6).lumaStdDev, 8.0) << "ground checker texture missing";
+    EXPECT_LT(patch(untextured, groundPixel, 6).lumaStdDev, 3.0);
+
+    // The sky fills the top corners.
+    const PatchStats sky = patch(textured, {5, 5}, 3);
+    EXPECT_GT(sky.mean.z, sky.mean.x);
+}
+
+TEST(Golden, RailwayMatchesGoldenAndShowsTextures) {
+    CITYLOD_REQUIRE_GL();
+    CITYLOD_REQUIRE_SHARED_FILE(path, "gltf/railway-textured/railway.glb");
+    auto scene = readGltfScene(path);
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    const int w = 480, h = 270;
+    Camera cam = frameBox(scene->bounds, double(w) / h);
+    const Image textured = render(*scene, cam, w, h);
+    ASSERT_FALSE(textured.empty());
+    EXPECT_TRUE(test::matchesGolden(textured, "railway", test::ImageTolerance{24, 0.015, 1.5}));
+
+    RenderSettings flat;
+    flat.textures = false;
+    const Image untextured = render(*scene, cam, w, h, flat);
+    // Every railway material is textured with a white base colour: without textures the model turns
+    // uniformly grey, so the images must differ clearly and the textured one must be more colourful.
+    const auto c = test::compareImages(textured, untextured, test::ImageTolerance{});
+    EXPECT_GT(c.differingShare, 0.05) << c.summary();
+    // Saturation where the model is (pixels that differ from a sky-only frame), not over the sky.
+    const Image skyOnly = render(Scene{}, cam, w, h);
+    const auto sat = [&](const Image& img) {
+        double sum = 0.0, n = 0.0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::uint8_t* p = img.at(x, y);
+                const std::uint8_t* q = skyOnly.at(x, y);
+                if (std::abs(int(untextured.at(x, y)[0]) - int(q[0])) + std::abs(int(untextured.at(x, y)[2]) - int(q[2])) < 12)
+                    continue;
+                sum += std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]});
+                n += 1.0;
+            }
+        return n > 0 ? sum / n : 0.0;
+    };
+    EXPECT_GT(sat(textured), sat(untextured) + 10.0);
+}

@@ -1,0 +1,33 @@
+#pragma once
+// Runs a program for end-to-end tests: captures stdout and stderr, enforces a time limit (a hang fails the
+// test instead of blocking CI), and can add or remove environment variables.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace citylod::test {
+
+struct ProcessResult {
+    int exitCode = -1;      // -1 when killed by a signal or the time limit
+    int signal = 0;         // signal number when killed
+    bool timedOut = false;
+    std::string out, err;
+};
+
+struct ProcessOptions {
+    int timeoutSeconds = 300;
+    // nullopt value: remove the variable from the child's environment.
+    std::map<std::string, std::optional<std::string>> env;
+};
+
+ProcessResult runProcess(const std::vector<std::string>& argv, const ProcessOptions& options = {});
+
+// Path of the citylod executable under test (CITYLOD_EXE).
+std::string citylodExe();
+
+// Non-empty lines of a text.
+std::vector<std::string> lines(const std::string& text);
+
+} // namespace citylod::test

@@ -1,0 +1,24 @@
+#pragma once
+// One file per subcommand. Each registers its options on the app and returns the function that runs it;
+// main() calls the one the user chose and turns its Result into an exit code.
+
+#include "citylod/core/Result.h"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace citylod::cli {
+
+using Command = std::function<Result<void>()>;
+
+// Exit codes shared by all subcommands.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;    // platform, GL or I/O failure: the input may be fine
+constexpr int kExitBadInput = 2;   // the input (file or arguments) is wrong
+
+Command registerRender(CLI::App& app);
+Command registerView(CLI::App& app);
+Command registerInspect(CLI::App& app);
+
+} // namespace citylod::cli
