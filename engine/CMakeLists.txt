@@ -4,6 +4,7 @@ add_library(citylod_core
   src/core/FileIo.cpp
   src/core/Image.cpp
   src/core/Scene.cpp
+  src/core/Semantics.cpp
   src/core/TestScenes.cpp
   src/core/GltfSceneReader.cpp
 )

@@ -1,7 +1,14 @@
 # citylod::preprocess: city model input, analysis, clustering, generalization, tileset writing.
-# It holds no code yet (the city model input issue brings the first readers); the target exists so that
-# tools and tests link against the final layout from the start.
-add_library(citylod_preprocess INTERFACE)
+# Sources are globbed per room (src/<room>/*.cpp) so work in different rooms never edits this file.
+# CGAL, TBB and meshoptimizer stay PRIVATE; only src/cgal/ includes CGAL headers.
+file(GLOB CITYLOD_PREPROCESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+add_library(citylod_preprocess ${CITYLOD_PREPROCESS_SOURCES})
 add_library(citylod::preprocess ALIAS citylod_preprocess)
-target_include_directories(citylod_preprocess INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(citylod_preprocess INTERFACE citylod::core)
+citylod_target(citylod_preprocess)
+target_include_directories(citylod_preprocess
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(citylod_preprocess
+  PUBLIC citylod::core
+  PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson pugixml::pugixml PROJ::proj TBB::tbb
+          meshoptimizer::meshoptimizer CGAL::CGAL PkgConfig::STB Threads::Threads)

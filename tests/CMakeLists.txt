@@ -27,12 +27,31 @@ citylod_test_suite(citylod_unit_tests LABEL unit
   LIBS citylod::engine)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
+# Preprocess unit tests: one file per room under tests/unit/preprocess/ (globbed, so rooms never collide).
+file(GLOB CITYLOD_PREPROCESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/preprocess/*.cpp)
+citylod_test_suite(citylod_preprocess_tests LABEL unit
+  SOURCES ${CITYLOD_PREPROCESS_TESTS}
+  LIBS citylod::preprocess)
+target_include_directories(citylod_preprocess_tests PRIVATE ${CMAKE_SOURCE_DIR}/preprocess/src)
+
 citylod_test_suite(citylod_gl_tests LABEL gl
-  SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp
+  SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp ${CITYLOD_EXTRA_GL_TESTS}
   LIBS citylod::engine PkgConfig::EPOXY)
 target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
 if(TARGET citylod)
   citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp)
   add_dependencies(citylod_e2e_tests citylod)
+endif()
+
+# Google Benchmark programs: tests/bench/*.cpp, one executable (not run by ctest; speed is measured, not
+# asserted): build/tests/citylod_benchmarks --benchmark_filter=...
+file(GLOB CITYLOD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(CITYLOD_BENCH_SOURCES)
+  find_package(benchmark REQUIRED)
+  add_executable(citylod_benchmarks ${CITYLOD_BENCH_SOURCES})
+  citylod_target(citylod_benchmarks)
+  target_link_libraries(citylod_benchmarks PRIVATE citylod::engine citylod::preprocess citylod_test_support
+                                                   benchmark::benchmark_main)
+  target_include_directories(citylod_benchmarks PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/preprocess/src)
 endif()
