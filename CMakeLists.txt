@@ -39,6 +39,7 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 # Preprocess dependencies (linked PRIVATE by citylod::preprocess).
 find_package(simdjson REQUIRED)
 find_package(pugixml REQUIRED)
+pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 find_package(PROJ REQUIRED CONFIG)
 find_package(TBB REQUIRED)
 find_package(meshoptimizer REQUIRED)

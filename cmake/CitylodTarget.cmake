@@ -7,7 +7,10 @@ function(citylod_target target)
     -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
     -Woverloaded-virtual -Wimplicit-fallthrough -Wno-missing-field-initializers
     # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC PR 105329).
-    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+    # GCC 12 at -O3 reports -Wmaybe-uninitialized false positives inside libstdc++ containers of
+    # temporaries (e.g. PR 105562), so the check is off for GCC.
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   if(CITYLOD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -15,7 +18,5 @@ function(citylod_target target)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
                                             -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
-    # GCC's sanitizer instrumentation makes -Wmaybe-uninitialized report false positives in libstdc++.
-    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   endif()
 endfunction()

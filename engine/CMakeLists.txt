@@ -7,6 +7,10 @@ add_library(citylod_core
   src/core/Semantics.cpp
   src/core/TestScenes.cpp
   src/core/GltfSceneReader.cpp
+  src/core/TilesetRead.cpp
+  src/core/TilesetWrite.cpp
+  src/core/TilesetVolume.cpp
+  src/core/TilesetS2.cpp
 )
 add_library(citylod::core ALIAS citylod_core)
 citylod_target(citylod_core)
@@ -31,6 +35,15 @@ add_library(citylod_engine
   src/render/Camera.cpp
   src/render/Renderer.cpp
   src/render/Stats.cpp
+  src/lod/ViewState.cpp
+  src/lod/LodTree.cpp
+  src/lod/LodSelector.cpp
+  src/render/CameraPath.cpp
+  src/render/TileRenderer.cpp
+  src/stream/TileStreamer.cpp
+  src/stream/TileDecoder.cpp
+  src/stream/TilesetView.cpp
+  src/stream/FlyThrough.cpp
 )
 add_library(citylod::engine ALIAS citylod_engine)
 citylod_target(citylod_engine)
@@ -39,7 +52,7 @@ target_include_directories(citylod_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(citylod_engine
   PUBLIC citylod::core
-  PRIVATE PkgConfig::EPOXY PkgConfig::EGL glfw Threads::Threads)
+  PRIVATE PkgConfig::EPOXY PkgConfig::EGL glfw Threads::Threads nlohmann_json::nlohmann_json)
 
 file(GLOB CITYLOD_SHADERS CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag ${CMAKE_SOURCE_DIR}/shaders/*.geom

@@ -6,6 +6,7 @@ in vec2 vUv;
 in vec3 vViewPos;
 
 uniform vec4 uBaseColor;
+uniform vec4 uTint;  // debug colour (rgb, linear) replacing uTint.a of the albedo; a = 0 leaves it
 uniform bool uHasTexture;
 uniform sampler2D uTexture;
 uniform vec3 uSunDirection;
@@ -20,6 +21,7 @@ void main() {
     if (!gl_FrontFacing) n = -n;
     vec4 albedo = uBaseColor;
     if (uHasTexture) albedo *= texture(uTexture, vUv);
+    albedo.rgb = mix(albedo.rgb, uTint.rgb, uTint.a);
     float sun = max(dot(n, uSunDirection), 0.0);
     // Sky light from above, bounce light from the ground, both nearly neutral so surface colours read
     // true; a weak fill from the side opposite the sun keeps shadowed facades legible.

@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Helpers shared by all suites: image comparison with golden files, process runner, data paths.
-add_library(citylod_test_support STATIC support/ImageCompare.cpp support/RunProcess.cpp)
+add_library(citylod_test_support STATIC support/ImageCompare.cpp support/RunProcess.cpp support/TestTileset.cpp)
 citylod_target(citylod_test_support)
 target_include_directories(citylod_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(citylod_test_support PUBLIC citylod::core GTest::gtest)
@@ -18,12 +18,17 @@ function(citylod_test_suite name)
   add_executable(${name} ${T_SOURCES})
   citylod_target(${name})
   target_link_libraries(${name} PRIVATE citylod_test_support GTest::gtest_main ${T_LIBS})
+  # GoogleTest's EXPECT_/ASSERT_ macros are built to be safe inside an unbraced if (they guard against a
+  # dangling else themselves), so GCC's -Wdangling-else only reports false positives in tests.
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-dangling-else>)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 citylod_test_suite(citylod_unit_tests LABEL unit
   SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
+          unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp
+          unit/test_camera_path.cpp unit/test_stream.cpp
   LIBS citylod::engine)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
@@ -35,12 +40,12 @@ citylod_test_suite(citylod_preprocess_tests LABEL unit
 target_include_directories(citylod_preprocess_tests PRIVATE ${CMAKE_SOURCE_DIR}/preprocess/src)
 
 citylod_test_suite(citylod_gl_tests LABEL gl
-  SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp ${CITYLOD_EXTRA_GL_TESTS}
+  SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp gl/test_tileset_render.cpp ${CITYLOD_EXTRA_GL_TESTS}
   LIBS citylod::engine PkgConfig::EPOXY)
 target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
 if(TARGET citylod)
-  citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp)
+  citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp)
   add_dependencies(citylod_e2e_tests citylod)
 endif()
 

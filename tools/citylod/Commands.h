@@ -19,6 +19,12 @@ constexpr int kExitBadInput = 2;   // the input (file or arguments) is wrong
 
 Command registerRender(CLI::App& app);
 Command registerView(CLI::App& app);
+Command registerPath(CLI::App& app);
 Command registerInspect(CLI::App& app);
+Command registerGenerate(CLI::App& app);
+Command registerCluster(CLI::App& app);
+Command registerBuild(CLI::App& app);
+// Tileset summary (cmd_build.cpp): nodes, triangles, bytes and error range per level.
+Result<void> inspectTileset(const std::string& path, bool json);
 
 } // namespace citylod::cli

@@ -1,19 +1,27 @@
-// citylod render: draw a model headless (EGL) from one camera and write a PNG; optional repeated frames
-// give frame timings.
+// citylod render: draw a model or a streamed tileset headless (EGL) from one camera and write a PNG;
+// optional repeated frames give frame timings. Tilesets wait until the selection is complete (no loads in
+// flight, every wanted node resident) before the frames that count; --path renders an image sequence
+// through the same TilesetView the viewer uses.
 
 #include "Commands.h"
 #include "SceneSource.h"
 
+#include "TilesetOptions.h"
+#include "citylod/engine/CameraPath.h"
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Renderer.h"
 #include "citylod/engine/Stats.h"
+#include "citylod/engine/TilesetView.h"
 
 #include <epoxy/gl.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
+#include <thread>
 
 namespace citylod::cli {
 
@@ -30,9 +38,152 @@ struct RenderOptions {
     bool noTextures = false;
     bool wireframe = false;
     double fog = 0.0;
+    // Tilesets only.
+    TilesetCliOptions tiles;
+    std::string path;
+    bool settleEach = false;
+    bool noImages = false;
+    double settleTimeout = 120.0;
 };
 
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Frames until the selection is complete (nothing wanted, nothing in flight) or the time limit passes.
+int settle(TilesetView& view, Platform& p, const Camera& camera, const RenderSettings& settings, double timeoutSeconds) {
+    const auto start = Clock::now();
+    int frames = 0;
+    do {
+        view.frame(p.drawFramebuffer(), p.framebufferSize(), camera, settings);
+        p.present();
+        ++frames;
+        if (view.settled()) return frames;
+        if (view.stats().loadsInFlight > 0 || view.stats().queued > 0)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));  // workers are decoding
+    } while (msSince(start) < timeoutSeconds * 1000.0);
+    spdlog::warn("selection not complete after {:.0f} s ({} loads in flight); drawing what is resident",
+                 timeoutSeconds, view.stats().loadsInFlight);
+    return frames;
+}
+
+void printTilesetFrame(const TilesetFrameStats& s) {
+    std::printf("drawn %u nodes (", s.drawnNodes);
+    bool first = true;
+    for (int l = 0; l < kStatLevels; ++l) {
+        if (!s.nodesPerLevel[std::size_t(l)]) continue;
+        std::printf("%slevel %d: %u", first ? "" : ", ", l, s.nodesPerLevel[std::size_t(l)]);
+        first = false;
+    }
+    std::printf("), %zu triangles, %zu draws, resident %.2f MiB in %u tiles, %u loads in flight, %llu failed\n",
+                s.render.triangles, s.render.draws, double(s.residentBytes) / (1024.0 * 1024.0), s.residentTiles,
+                s.loadsInFlight, static_cast<unsigned long long>(s.failedTiles));
+}
+
+Result<void> runTileset(const RenderOptions& o) {
+    auto viewOptions = o.tiles.toViewOptions();
+    if (!viewOptions) return viewOptions.error();
+    auto tree = readTilesetArgument(o.model);  // bad input is reported before any GL setup
+    if (!tree) return tree.error();
+    std::optional<CameraPath> cameraPath;
+    if (!o.path.empty()) {
+        auto read = readCameraPath(o.path);
+        if (!read) return read.error();
+        cameraPath = std::move(*read);
+    }
+    PlatformOptions po;
+    po.width = o.width;
+    po.height = o.height;
+    po.samples = o.msaa;
+    po.debugContext = spdlog::get_level() <= spdlog::level::debug;
+    auto platform = createEglHeadlessPlatform(po);
+    if (!platform) return platform.error();
+    auto& p = **platform;
+    spdlog::info("{}: {} ({})", p.name(), p.glInfo().renderer, p.glInfo().version);
+    auto renderer = Renderer::create();
+    if (!renderer) return renderer.error();
+    auto view = TilesetView::open(std::move(*tree), *renderer, *viewOptions);
+    if (!view) return view.error();
+    TilesetView& v = **view;
+    const Box3 bounds = v.bounds();
+
+    RenderSettings settings;
+    settings.textures = !o.noTextures;
+    settings.wireframe = o.wireframe;
+    settings.fogDensity = float(o.fog);
+    const double aspect = double(o.width) / o.height;
+    Camera base = frameBox(bounds, aspect, o.fov);
+
+    if (cameraPath) {
+        const std::filesystem::path outDir = o.out;
+        std::error_code ec;
+        if (!o.noImages) std::filesystem::create_directories(outDir, ec);
+        if (ec) return makeError(ErrorCode::Io, outDir.string() + ": cannot create folder: " + ec.message());
+        std::vector<double> wall;
+        wall.reserve(std::size_t(o.frames));
+        for (int f = 0; f < o.frames; ++f) {
+            const double t = cameraPath->startTime() +
+                             (o.frames > 1 ? cameraPath->duration() * f / (o.frames - 1) : 0.0);
+            Camera cam = cameraPath->sample(t, base);
+            fitDepthRange(cam, bounds);
+            if (o.settleEach) settle(v, p, cam, settings, o.settleTimeout);
+            const auto t0 = Clock::now();
+            v.frame(p.drawFramebuffer(), p.framebufferSize(), cam, settings);
+            p.present();
+            glFinish();
+            wall.push_back(msSince(t0));
+            if (o.noImages) continue;
+            auto image = p.readPixels();
+            if (!image) return image.error();
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%05d.png", f);
+            if (auto w = writePng(outDir / name, *image); !w) return w;
+        }
+        const TimingSummary ws = summarize(wall);
+        printTilesetFrame(v.stats());
+        std::printf("path %s: %d frames over %.1f s of path, frame time: mean %.2f ms, median %.2f ms, p95 %.2f ms,"
+                    " max %.2f ms (%.1f FPS median)\n",
+                    o.path.c_str(), o.frames, cameraPath->duration(), ws.mean, ws.median, ws.p95, ws.max,
+                    ws.median > 0 ? 1000.0 / ws.median : 0.0);
+        if (!o.noImages) std::printf("wrote %d frames to %s\n", o.frames, outDir.string().c_str());
+        return {};
+    }
+
+    Camera camera = base;
+    if (!o.camera.empty()) {
+        auto c = parseCamera(o.camera, base);
+        if (!c) return c.error();
+        camera = *c;
+    }
+    fitDepthRange(camera, bounds);
+    const auto settleStart = Clock::now();
+    const int settleFrames = settle(v, p, camera, settings, o.settleTimeout);
+    const double settleMs = msSince(settleStart);
+    std::vector<double> wall, gpu;
+    for (int f = 0; f < o.frames; ++f) {
+        const auto t0 = Clock::now();
+        const TilesetFrameStats& s = v.frame(p.drawFramebuffer(), p.framebufferSize(), camera, settings);
+        p.present();
+        glFinish();
+        wall.push_back(msSince(t0));
+        if (s.render.gpuMs) gpu.push_back(*s.render.gpuMs);
+    }
+    auto image = p.readPixels();
+    if (!image) return image.error();
+    if (auto w = writePng(o.out, *image); !w) return w;
+    const TimingSummary ws = summarize(wall);
+    std::printf("%s: %zu tiles, selection complete after %d frames (%.0f ms)\n", o.model.c_str(), v.tree().nodes.size(),
+                settleFrames, settleMs);
+    printTilesetFrame(v.stats());
+    std::printf("frame time over %zu frames: mean %.2f ms, median %.2f ms, p95 %.2f ms, min %.2f ms, max %.2f ms"
+                " (%.1f FPS median)\n",
+                ws.count, ws.mean, ws.median, ws.p95, ws.min, ws.max, ws.median > 0 ? 1000.0 / ws.median : 0.0);
+    std::printf("wrote %s\n", o.out.c_str());
+    return {};
+}
+
 Result<void> run(const RenderOptions& o) {
+    if (isTilesetArgument(o.model)) return runTileset(o);
+    if (!o.path.empty()) return makeError(ErrorCode::InvalidInput, "--path needs a tileset (tileset.json or its folder)");
     auto scene = loadSceneArgument(o.model);
     if (!scene) return scene.error();
     if (scene->primitives.empty()) return makeError(ErrorCode::InvalidInput, o.model + ": contains no triangles to draw");
@@ -102,8 +253,10 @@ Result<void> run(const RenderOptions& o) {
 Command registerRender(CLI::App& app) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* sub = app.add_subcommand("render", "Draw a model headless (EGL, no display needed) and write a PNG");
-    sub->add_option("model", o->model, kModelArgumentHelp)->required();
-    sub->add_option("-o,--out", o->out, "PNG file to write (folders are created)")->capture_default_str();
+    sub->add_option("model", o->model, std::string(kModelArgumentHelp) + ", or a 3D Tiles tileset (tileset.json or its folder)")
+        ->required();
+    sub->add_option("-o,--out", o->out, "PNG file to write (folders are created); with --path, the folder for the frames")
+        ->capture_default_str();
     sub->add_option("--width", o->width, "Image width in pixels")->check(CLI::Range(16, 16384))->capture_default_str();
     sub->add_option("--height", o->height, "Image height in pixels")->check(CLI::Range(16, 16384))->capture_default_str();
     sub->add_option("--camera", o->camera,
@@ -116,6 +269,13 @@ Command registerRender(CLI::App& app) {
     sub->add_option("--fog", o->fog, "Fog density per metre (0 = off)")->check(CLI::NonNegativeNumber)->capture_default_str();
     sub->add_flag("--no-textures", o->noTextures, "Draw every material in its flat colour");
     sub->add_flag("--wireframe", o->wireframe, "Draw triangle edges only");
+    addTilesetOptions(*sub, o->tiles);
+    sub->add_option("--path", o->path, "Tilesets: camera path JSON (citylod path); renders --frames images spread "
+                                       "evenly over it into the --out folder");
+    sub->add_flag("--settle-each", o->settleEach, "With --path: wait for each frame's selection to complete");
+    sub->add_flag("--no-images", o->noImages, "With --path: measure frame times only, write no images");
+    sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
+        ->check(CLI::PositiveNumber)->capture_default_str();
     return [o] { return run(*o); };
 }
 

@@ -3,6 +3,7 @@
 
 #include "Commands.h"
 #include "SceneSource.h"
+#include "ViewTileset.h"
 
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Renderer.h"
@@ -25,6 +26,8 @@ struct ViewOptions {
     bool noVsync = false;
     std::string screenshot;
     int frames = 0;
+    std::string record;
+    TilesetCliOptions tiles;
 };
 
 // Orbit around a target: yaw/pitch in radians, distance in metres.
@@ -42,6 +45,8 @@ struct Orbit {
 };
 
 Result<void> run(const ViewOptions& o) {
+    if (isTilesetArgument(o.model))
+        return viewTileset({o.model, o.width, o.height, o.noVsync, o.screenshot, o.frames, o.record, o.tiles});
     auto scene = loadSceneArgument(o.model);
     if (!scene) return scene.error();
     PlatformOptions po;
@@ -144,12 +149,17 @@ Command registerView(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "view", "Show a model in a window (GLFW): drag to orbit, right-drag/WASD to pan, scroll to zoom, F reframe, "
                 "P screenshot, Esc quit");
-    sub->add_option("model", o->model, kModelArgumentHelp)->required();
+    sub->add_option("model", o->model, std::string(kModelArgumentHelp) +
+                                           ", or a 3D Tiles tileset (tileset.json or its folder: ImGui panel with tau, "
+                                           "metric, debug views and statistics; Tab switches orbit/fly (WASD, QE, mouse))")
+        ->required();
     sub->add_option("--width", o->width, "Window width")->check(CLI::Range(64, 16384))->capture_default_str();
     sub->add_option("--height", o->height, "Window height")->check(CLI::Range(64, 16384))->capture_default_str();
     sub->add_flag("--no-vsync", o->noVsync, "Do not wait for the display's refresh");
     sub->add_option("--frames", o->frames, "Quit after this many frames (0 = run until closed)")->check(CLI::NonNegativeNumber);
     sub->add_option("--screenshot", o->screenshot, "Write the last frame to this PNG (with --frames)");
+    sub->add_option("--record", o->record, "Tilesets: record the camera as a path JSON (written at exit; R toggles)");
+    addTilesetOptions(*sub, o->tiles);
     return [o] { return run(*o); };
 }
 

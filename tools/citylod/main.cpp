@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
     };
     add(cli::registerRender);
     add(cli::registerView);
+    add(cli::registerPath);
     add(cli::registerInspect);
+    add(cli::registerGenerate);
+    add(cli::registerCluster);
+    add(cli::registerBuild);
 
     try {
         app.parse(argc, argv);

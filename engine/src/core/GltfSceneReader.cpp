@@ -292,7 +292,7 @@ private:
             scene_.textures.push_back(std::move(tex));
         }
         for (const auto& m : model_.materials) {
-            Material mat;
+            SceneMaterial mat;
             mat.name = m.name;
             const auto& f = m.pbrMetallicRoughness.baseColorFactor;
             if (f.size() == 4) mat.baseColor = glm::vec4(float(f[0]), float(f[1]), float(f[2]), float(f[3]));
@@ -332,9 +332,14 @@ private:
                                     " does not exist");
             const auto& mesh = model_.meshes[std::size_t(node.mesh)];
             for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+                const std::size_t before = scene_.primitives.size();
                 auto r = addPrimitive(mesh.primitives[p], world,
                                       "mesh " + std::to_string(node.mesh) + " primitive " + std::to_string(p));
                 if (!r) return r;
+                if (scene_.primitives.size() > before) {
+                    scene_.primitives.back().sourceNode = nodeIndex;
+                    scene_.primitives.back().sourceMesh = node.mesh;
+                }
             }
         }
         for (int child : node.children) {

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <chrono>
 
 namespace citylod {
@@ -21,6 +22,11 @@ const Box3& GpuModel::bounds() const { return impl_->bounds; }
 struct Renderer::Impl {
     gl::Program mesh;
     gl::Program sky;
+    gl::Program lines;
+    gl::VertexArray lineVao;
+    gl::Buffer lineBuffer;
+    std::vector<glm::vec3> lineScratch;
+    glm::mat4 rotationViewProjection{1.0f};
     gl::VertexArray emptyVao;  // core profile needs a VAO bound even for attribute-less draws
     gl::GpuTimer timer;
     glm::dmat4 rotationView{1.0};
@@ -42,8 +48,12 @@ Result<Renderer> Renderer::create() {
     if (!mesh) return mesh.error();
     auto sky = gl::Program::fromEmbedded({"sky.vert", "sky.frag"});
     if (!sky) return sky.error();
+    auto lines = gl::Program::fromEmbedded({"lines.vert", "lines.frag"});
+    if (!lines) return lines.error();
     r.impl_->mesh = std::move(*mesh);
     r.impl_->sky = std::move(*sky);
+    r.impl_->lines = std::move(*lines);
+    r.impl_->lineVao = gl::VertexArray::create();
     r.impl_->mesh.set("uTexture", 0);
     r.impl_->emptyVao = gl::VertexArray::create();
     r.impl_->timer = gl::GpuTimer::create();
@@ -83,7 +93,7 @@ GpuModel Renderer::upload(const Scene& scene) const {
         g.indexCount = GLsizei(p.indices.size());
         g.origin = p.origin;
         if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
-            const Material& mat = scene.materials[std::size_t(p.material)];
+            const SceneMaterial& mat = scene.materials[std::size_t(p.material)];
             g.baseColor = mat.baseColor;
             g.doubleSided = mat.doubleSided;
             if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty())
@@ -109,6 +119,7 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     const double aspect = extent.height > 0 ? double(extent.width) / extent.height : 1.0;
     const glm::dmat4 projection = camera.projection(aspect);
     s.projection = glm::mat4(projection);
+    s.rotationViewProjection = glm::mat4(projection * s.rotationView);
     s.timer.begin();
 
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
@@ -143,9 +154,12 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     s.mesh.set("uFogDensity", settings.fogDensity);
 }
 
-void Renderer::draw(const GpuModel& model) {
+void Renderer::draw(const GpuModel& model) { draw(model, DrawOptions{}); }
+
+void Renderer::draw(const GpuModel& model, const DrawOptions& options) {
     Impl& s = *impl_;
     const auto& m = model.impl();
+    s.mesh.set("uTint", options.tint);
     for (const GpuPrimitive& p : m.primitives) {
         // Camera-relative: the translation origin - eye is formed in double, then rounded once.
         const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
@@ -161,6 +175,28 @@ void Renderer::draw(const GpuModel& model) {
         s.stats.triangles += std::size_t(p.indexCount) / 3;
         ++s.stats.draws;
     }
+}
+
+void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color) {
+    Impl& s = *impl_;
+    const std::size_t count = segmentEnds.size() / 2 * 2;
+    if (count == 0) return;
+    s.lineScratch.clear();
+    for (std::size_t i = 0; i < count; ++i) s.lineScratch.push_back(glm::vec3(segmentEnds[i] - s.eye));
+    const std::size_t bytes = s.lineScratch.size() * sizeof(glm::vec3);
+    if (!s.lineBuffer || s.lineBuffer.size() < bytes) {
+        s.lineBuffer = gl::Buffer::create({}, std::max<std::size_t>(bytes * 2, 4096), true);
+        s.lineVao.attribute(0, 0, s.lineBuffer, 3, sizeof(glm::vec3), 0);
+    }
+    s.lineBuffer.update(0, std::as_bytes(std::span<const glm::vec3>(s.lineScratch)));
+    glDisable(GL_CULL_FACE);
+    s.lines.use();
+    s.lines.set("uViewProjection", s.rotationViewProjection);
+    s.lines.set("uColor", color);
+    s.lineVao.bind();
+    glDrawArrays(GL_LINES, 0, GLsizei(count));
+    ++s.stats.draws;
+    s.mesh.use();
 }
 
 FrameStats Renderer::endFrame() {

@@ -2,23 +2,37 @@
 
 namespace citylod {
 
+struct TexturePool::Cache {
+    std::mutex mutex;
+    std::map<std::string, std::shared_ptr<Image>> images;
+};
+
 int TexturePool::add(TextureEntry entry) {
+    if (!cache_) cache_ = std::make_shared<Cache>();
     entries_.push_back(std::move(entry));
     return int(entries_.size()) - 1;
 }
 
 const Image& TexturePool::image(int index) const {
     static const Image kEmpty;
-    if (index < 0 || std::size_t(index) >= entries_.size()) return kEmpty;
-    auto it = cache_.find(index);
-    if (it != cache_.end()) return *it->second;
-    auto img = std::make_shared<Image>();
+    if (index < 0 || std::size_t(index) >= entries_.size() || !cache_) return kEmpty;
     const TextureEntry& e = entries_[std::size_t(index)];
-    if (e.exists && !e.path.empty()) {
-        auto loaded = loadImage(e.path, 4);
-        if (loaded) *img = std::move(*loaded);
+    if (!e.encoded && (!e.exists || e.path.empty())) return kEmpty;
+    // Keyed by what the image is (file path, or the embedded bytes' address), so copies of the pool
+    // that share the cache always find the right image.
+    const std::string key = e.encoded ? "embedded:" + std::to_string(reinterpret_cast<std::uintptr_t>(e.encoded.get()))
+                                      : "file:" + e.path.string();
+    std::lock_guard lock(cache_->mutex);
+    auto it = cache_->images.find(key);
+    if (it != cache_->images.end()) return *it->second;
+    // Decoding under the lock keeps each image decoded once; images are few and shared by many surfaces.
+    auto img = std::make_shared<Image>();
+    if (e.encoded) {
+        if (auto decoded = decodeImage(std::span(*e.encoded), e.name, 4)) *img = std::move(*decoded);
+    } else if (auto loaded = loadImage(e.path, 4)) {
+        *img = std::move(*loaded);
     }
-    return *cache_.emplace(index, std::move(img)).first->second;
+    return *cache_->images.emplace(key, std::move(img)).first->second;
 }
 
 std::size_t TexturePool::missingCount() const {

@@ -14,7 +14,7 @@
 
 namespace citylod {
 
-struct Material {
+struct SceneMaterial {
     std::string name;
     glm::vec4 baseColor{1.0f};  // linear multiplier of the texture (or the flat colour without one)
     int texture = -1;           // index into Scene::textures, -1 for none
@@ -34,13 +34,15 @@ struct MeshPrimitive {
     std::vector<std::uint32_t> indices;  // triangle list, every index < positions.size()
     int material = -1;                 // index into Scene::materials, -1 for the default material
     Box3 bounds;                       // absolute (origin already added)
+    int sourceNode = -1;               // glTF node and mesh this primitive was instanced from (-1: none)
+    int sourceMesh = -1;
 
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
 
 struct Scene {
     std::vector<MeshPrimitive> primitives;
-    std::vector<Material> materials;
+    std::vector<SceneMaterial> materials;
     std::vector<Texture> textures;
     Box3 bounds;
     std::vector<std::string> warnings;  // non-fatal problems met while building the scene

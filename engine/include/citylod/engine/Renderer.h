@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 namespace citylod {
 
@@ -30,6 +31,12 @@ struct FrameStats {
     std::optional<double> gpuMs;       // GPU time of an earlier frame, when its query has finished
     std::size_t triangles = 0;
     std::size_t draws = 0;
+};
+
+// Per-draw overrides (debug views). tint.rgb is a linear colour that replaces tint.a of the albedo
+// (texture times base colour) before lighting, so shading stays visible (colour-by-level view).
+struct DrawOptions {
+    glm::vec4 tint{0.0f};
 };
 
 // A scene in GPU memory: one vertex array per primitive, textures with full mip chains.
@@ -66,6 +73,11 @@ public:
 
     void beginFrame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings);
     void draw(const GpuModel& model);
+    void draw(const GpuModel& model, const DrawOptions& options);
+    // Line segments between consecutive pairs of world points (double; made eye-relative before they
+    // become float), depth-tested, one colour (linear). For bounding-volume debug views. Call between
+    // beginFrame and endFrame; the vertex buffer is reused across frames (it only grows).
+    void drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color);
     FrameStats endFrame();
     // Waits for the GPU to finish and returns the GPU time of every frame still in flight, newest last.
     std::optional<double> finishAndCollectGpuTime();

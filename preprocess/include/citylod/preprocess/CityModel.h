@@ -22,6 +22,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,9 @@ struct TextureEntry {
     std::string name;             // as written in the source (for messages)
     std::filesystem::path path;   // resolved absolute path; empty when refused (URL, absolute, escape)
     bool exists = false;          // the file was found when the model was read
+    // Encoded image bytes for images embedded in the source (e.g. a GLB's bufferViews), decoded on demand
+    // like a file; path is then empty and exists true. Null for images in files.
+    std::shared_ptr<const std::vector<std::uint8_t>> encoded;
 };
 
 class TexturePool {
@@ -90,13 +94,16 @@ public:
     int add(TextureEntry entry);
     std::size_t size() const { return entries_.size(); }
     const TextureEntry& entry(int index) const { return entries_.at(std::size_t(index)); }
-    // Decodes the image (cached); an empty Image when missing or undecodable (warned once by the caller).
+    // Decodes the image (cached, thread-safe); an empty Image when missing or undecodable (warned once by
+    // the caller). The reference stays valid as long as any copy of the pool lives.
     const Image& image(int index) const;
     std::size_t missingCount() const;
 
 private:
+    // Decoded images, shared by copies of the pool and guarded for use from worker threads.
+    struct Cache;
     std::vector<TextureEntry> entries_;
-    mutable std::map<int, std::shared_ptr<Image>> cache_;
+    std::shared_ptr<Cache> cache_;
 };
 
 // Road classes ordered from the most important; the hierarchy level groups them for road cells.

@@ -1,0 +1,134 @@
+#pragma once
+// TilesetView: one streamed, LoD-selected tileset drawn per frame. It ties the pieces together in the
+// order cesium-native's Tileset::updateView uses:
+//   1. TileStreamer::beginFrame  - finished decodes are uploaded within the time budget (render thread)
+//   2. LodSelector::select       - GPU-free: draw set + prioritised load requests from the residency
+//   3. TileStreamer::request     - the queue is replaced (stale requests cancelled), LRU eviction that
+//                                  spares the draw set
+//   4. Renderer                  - one GpuModel per drawn node, camera-relative, plus debug views
+// The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
+// the same cut for the same camera and residency. All calls are for the GL thread; the view must be
+// destroyed there too (it frees GPU resources), and before the Renderer it was opened with.
+//
+// Frames: tile content is glTF (y-up) inside a z-up tileset; readGltfScene turns y-up into z-up and the
+// decoder then applies the tile's worldTransform (root transform and node transforms, composed in double
+// by the tileset reader). Nothing else rotates content.
+
+#include "citylod/core/Result.h"
+#include "citylod/core/Tileset.h"
+#include "citylod/engine/CameraPath.h"
+#include "citylod/engine/LodSelector.h"
+#include "citylod/engine/Renderer.h"
+#include "citylod/engine/TileStreamer.h"
+
+#include <array>
+#include <filesystem>
+#include <memory>
+
+namespace citylod {
+
+enum class DebugView : std::uint8_t {
+    None,
+    Level,      // albedo mixed with a fixed colour per level (levelColor), shading kept
+    Bounds,     // bounding boxes (or spheres) of the drawn nodes as lines, coloured by level
+    Wireframe,  // triangle edges
+};
+
+// Fixed palette: level 0 red, 1 green, 2 blue, 3 yellow, 4 magenta, 5 cyan, 6 orange, 7 violet, then
+// repeating. Linear RGB; saturated so a level stays recognisable under lighting.
+glm::vec3 levelColor(int level);
+constexpr int kLevelPaletteSize = 8;
+
+struct TilesetViewOptions {
+    LodOptions lod;
+    StreamerOptions stream;
+    DebugView debug = DebugView::None;
+    float levelTintStrength = 0.7f;  // share of the albedo the level colour replaces (DebugView::Level)
+};
+
+constexpr int kStatLevels = 16;  // nodesPerLevel entries; deeper levels count in the last one
+
+struct TilesetFrameStats {
+    FrameStats render;          // draw-call CPU time, GPU time (timer query, a few frames late), triangles, draws
+    double frameCpuMs = 0.0;    // the whole frame(): uploads, selection, requests and draw calls
+    double selectMs = 0.0;
+    double uploadMs = 0.0;
+    std::uint32_t drawnNodes = 0;
+    std::array<std::uint32_t, kStatLevels> nodesPerLevel{};
+    std::size_t residentBytes = 0;
+    std::uint32_t residentTiles = 0;
+    std::uint32_t loadsInFlight = 0;  // decoding or waiting for upload
+    std::uint32_t queued = 0;
+    std::uint32_t loadCandidates = 0; // nodes the selector still wanted loaded this frame
+    std::uint64_t failedTiles = 0;
+    bool settled = false;             // see TilesetView::settled
+};
+
+class TilesetView {
+public:
+    // tilesetOrDir: a tileset.json, or a folder holding one. The renderer must outlive the view.
+    static Result<std::unique_ptr<TilesetView>> open(const std::filesystem::path& tilesetOrDir, Renderer& renderer,
+                                                     const TilesetViewOptions& options = {});
+    // Same, for a tree already read (readTilesetArgument), e.g. to report a bad file before any GL setup.
+    static Result<std::unique_ptr<TilesetView>> open(TileTree tree, Renderer& renderer, const TilesetViewOptions& options = {});
+    ~TilesetView();
+    TilesetView(const TilesetView&) = delete;
+    TilesetView& operator=(const TilesetView&) = delete;
+
+    // Draws one frame (beginFrame .. endFrame of the renderer) and returns its statistics.
+    const TilesetFrameStats& frame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings);
+
+    // True when the last frame's selection was complete: the selector asked for no loads and nothing is
+    // queued, decoding or waiting for upload. Another frame with the same camera draws the same nodes.
+    bool settled() const { return stats_.settled; }
+
+    void setOptions(const TilesetViewOptions& options);
+    const TilesetViewOptions& options() const { return options_; }
+    const TileTree& tree() const { return tree_; }
+    const LodTree& lodTree() const { return lod_; }
+    const LodSelection& selection() const { return selection_; }
+    const TileStreamer& streamer() const { return *streamer_; }
+    const TilesetFrameStats& stats() const { return stats_; }
+    // World-frame axis-aligned bounds of the root's bounding volume.
+    Box3 bounds() const;
+
+private:
+    TilesetView() = default;
+    struct Store;
+
+    TilesetViewOptions options_;
+    Renderer* renderer_ = nullptr;
+    TileTree tree_;
+    LodTree lod_;
+    std::unique_ptr<LodSelector> selector_;
+    std::unique_ptr<Store> store_;           // GpuModel per node (the TileUploader)
+    std::unique_ptr<TileStreamer> streamer_; // after store_: destroyed first, so workers stop before models go
+    LodSelection selection_;
+    TilesetFrameStats stats_;
+    std::vector<glm::dvec3> lineScratch_;
+};
+
+// Reads the tileset (a tileset.json or a folder with one).
+Result<TileTree> readTilesetArgument(const std::filesystem::path& tilesetOrDir);
+// Levels for colouring and statistics: citylod extras when the tree has them, else height above the
+// leaves (leaves 0, a parent one more than its tallest child), so foreign tilesets colour sensibly.
+void assignLevels(const TileTree& tree, LodTree& lod);
+// World-frame axis-aligned box of one node's bounding volume (box corners, else the sphere's box).
+Box3 nodeWorldBox(const LodNode& node);
+
+// The default fly-through over a tileset (citylod path): a street-level pass along the district's long
+// axis, low but always `clearance` metres above every leaf bounding box within `lookahead` of the eye,
+// then a rising bird's-eye orbit around the centre. Keyframes every `keyframeSpacing` seconds.
+struct FlyThroughOptions {
+    double streetSpeed = 12.0;      // metres per second
+    double clearance = 6.0;         // metres above the highest nearby leaf box
+    double orbitSeconds = 24.0;
+    double keyframeSpacing = 2.0;
+    double fovyDegrees = 60.0;
+};
+Result<CameraPath> makeDefaultFlyThrough(const LodTree& lod, const FlyThroughOptions& options = {});
+// Highest top (z) of the leaf boxes whose footprint comes within `radius` of (x, y); the ground (lowest
+// leaf box bottom) when none does.
+double heightAbove(const LodTree& lod, const glm::dvec2& xy, double radius);
+
+} // namespace citylod

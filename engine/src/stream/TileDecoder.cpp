@@ -1,0 +1,48 @@
+// Worker-side decoding of tile content: file -> glTF -> Scene in the world frame.
+#include "citylod/core/FileIo.h"
+#include "citylod/core/GltfSceneReader.h"
+#include "citylod/engine/TileStreamer.h"
+
+#include <algorithm>
+#include <cctype>
+
+namespace citylod {
+
+void transformScene(Scene& scene, const glm::dmat4& transform) {
+    const glm::dmat3 linear(transform);
+    const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(linear));
+    const bool flips = glm::determinant(linear) < 0.0;
+    for (MeshPrimitive& p : scene.primitives) {
+        p.origin = glm::dvec3(transform * glm::dvec4(p.origin, 1.0));
+        for (glm::vec3& v : p.positions) v = glm::vec3(linear * glm::dvec3(v));
+        for (glm::vec3& n : p.normals) {
+            const glm::dvec3 t = normalMatrix * glm::dvec3(n);
+            const double len = glm::length(t);
+            n = len > 0.0 ? glm::vec3(t / len) : n;
+        }
+        if (flips)
+            for (std::size_t i = 0; i + 2 < p.indices.size(); i += 3) std::swap(p.indices[i + 1], p.indices[i + 2]);
+    }
+    scene.recomputeBounds();
+}
+
+TileDecoder makeFileTileDecoder(const TileTree& tree) {
+    return [&tree](std::uint32_t node) -> Result<Scene> {
+        if (node >= tree.nodes.size())
+            return makeError(ErrorCode::Internal, "tile " + std::to_string(node) + ": no such node");
+        const std::filesystem::path path = tree.contentPath(node);
+        std::string ext = path.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        if (ext != ".glb" && ext != ".gltf")
+            return makeError(ErrorCode::Unsupported, path.string() + ": tile " + std::to_string(node) +
+                                                         ": content type '" + ext + "' is not supported (glTF only)");
+        auto bytes = readFileBytes(path);
+        if (!bytes) return bytes.error();
+        auto scene = readGltfSceneFromMemory(*bytes, path.string(), path.parent_path());
+        if (!scene) return scene.error();
+        transformScene(*scene, tree.nodes[node].worldTransform);
+        return scene;
+    };
+}
+
+} // namespace citylod

@@ -1,0 +1,164 @@
+// TileStreamer: the contract is in citylod/engine/TileStreamer.h.
+#include "citylod/engine/TileStreamer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace citylod {
+
+TileStreamer::TileStreamer(std::size_t nodeCount, TileDecoder decoder, TileUploader& uploader,
+                           const StreamerOptions& options)
+    : decoder_(std::move(decoder)), uploader_(&uploader), options_(options), residency_(nodeCount, TileState::Unloaded),
+      bytes_(nodeCount, 0), lastUsed_(nodeCount, 0), drawnFrame_(nodeCount, 0), inFlight_(nodeCount, 0),
+      queuedFlag_(nodeCount, 0) {
+    residentList_.reserve(nodeCount);
+    evictScratch_.reserve(nodeCount);
+    oldQueue_.reserve(nodeCount);
+    const unsigned n = std::max(1u, options_.workerThreads);
+    workers_.reserve(n);
+    for (unsigned i = 0; i < n; ++i) workers_.emplace_back([this](std::stop_token stop) { workerLoop(stop); });
+}
+
+TileStreamer::~TileStreamer() {
+    for (auto& w : workers_) w.request_stop();
+    wake_.notify_all();
+    workers_.clear();  // joins
+}
+
+void TileStreamer::setOptions(const StreamerOptions& options) {
+    options_.uploadBudgetMs = options.uploadBudgetMs;
+    options_.byteBudget = options.byteBudget;
+}
+
+void TileStreamer::workerLoop(std::stop_token stop) {
+    for (;;) {
+        std::uint32_t node = 0;
+        {
+            std::unique_lock lock(mutex_);
+            if (!wake_.wait(lock, stop, [&] { return !queue_.empty(); })) return;
+            node = queue_.front();
+            queue_.pop_front();
+            queuedFlag_[node] = 0;
+            inFlight_[node] = 1;
+            started_.push_back(node);
+            ++decoding_;
+        }
+        Result<Scene> scene = decoder_(node);
+        {
+            std::lock_guard lock(mutex_);
+            --decoding_;
+            done_.push_back(Decoded{node, std::move(scene)});
+        }
+    }
+}
+
+void TileStreamer::markStartedLocked() {
+    // Residency as the selector sees it: queued nodes stay Unloaded, nodes a worker took are Loading.
+    for (std::uint32_t n : started_)
+        if (inFlight_[n] && residency_[n] == TileState::Unloaded) residency_[n] = TileState::Loading;
+    started_.clear();
+}
+
+void TileStreamer::beginFrame() {
+    ++frame_;
+    stats_.uploadedThisFrame = 0;
+    stats_.uploadMsThisFrame = 0.0;
+    {
+        std::lock_guard lock(mutex_);
+        doneScratch_.swap(done_);
+        markStartedLocked();
+    }
+    for (Decoded& d : doneScratch_) pendingUpload_.push_back(std::move(d));
+    doneScratch_.clear();
+
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    while (!pendingUpload_.empty()) {
+        const double spent = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        if (stats_.uploadedThisFrame > 0 && spent >= options_.uploadBudgetMs) break;
+        Decoded d = std::move(pendingUpload_.front());
+        pendingUpload_.pop_front();
+        Result<std::size_t> bytes = d.scene ? uploader_->upload(d.node, std::move(d.scene.value()))
+                                            : Result<std::size_t>(d.scene.error());
+        {
+            std::lock_guard lock(mutex_);
+            inFlight_[d.node] = 0;
+        }
+        if (bytes) {
+            residency_[d.node] = TileState::Resident;
+            bytes_[d.node] = *bytes;
+            lastUsed_[d.node] = frame_;
+            residentList_.push_back(d.node);
+            stats_.residentBytes += *bytes;
+            ++stats_.uploadedTotal;
+        } else {
+            residency_[d.node] = TileState::Failed;
+            ++stats_.failedTotal;
+            failures_.push_back(bytes.error().message);
+            spdlog::warn("tile {} failed, its parent stays drawn: {}", d.node, bytes.error().message);
+        }
+        ++stats_.uploadedThisFrame;
+    }
+    stats_.uploadMsThisFrame = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    stats_.residentTiles = static_cast<std::uint32_t>(residentList_.size());
+    {
+        std::lock_guard lock(mutex_);
+        stats_.queued = static_cast<std::uint32_t>(queue_.size());
+        stats_.loadsInFlight = decoding_ + static_cast<std::uint32_t>(done_.size() + pendingUpload_.size());
+    }
+}
+
+void TileStreamer::request(std::span<const LoadRequest> loads, std::span<const std::uint32_t> drawn) {
+    for (std::uint32_t n : drawn) {
+        lastUsed_[n] = frame_;
+        drawnFrame_[n] = frame_;
+    }
+    {
+        std::lock_guard lock(mutex_);
+        // Cancellation: the new list replaces the old queue; queued nodes not asked for again are dropped
+        // before any worker decoded them.
+        oldQueue_.assign(queue_.begin(), queue_.end());
+        for (std::uint32_t n : oldQueue_) queuedFlag_[n] = 0;
+        queue_.clear();
+        for (const LoadRequest& r : loads) {
+            if (r.node >= residency_.size() || inFlight_[r.node] || queuedFlag_[r.node] ||
+                residency_[r.node] != TileState::Unloaded)
+                continue;
+            queuedFlag_[r.node] = 1;
+            queue_.push_back(r.node);
+        }
+        std::size_t kept = 0;
+        for (std::uint32_t n : oldQueue_) kept += queuedFlag_[n];
+        stats_.cancelledTotal += oldQueue_.size() - kept;
+        stats_.queued = static_cast<std::uint32_t>(queue_.size());
+        stats_.loadsInFlight = decoding_ + static_cast<std::uint32_t>(done_.size() + pendingUpload_.size());
+        markStartedLocked();
+    }
+    if (!queue_.empty()) wake_.notify_all();
+    evict();
+}
+
+void TileStreamer::evict() {
+    if (stats_.residentBytes <= options_.byteBudget) return;
+    evictScratch_.clear();
+    for (std::uint32_t n : residentList_)
+        if (drawnFrame_[n] != frame_) evictScratch_.push_back(n);
+    std::sort(evictScratch_.begin(), evictScratch_.end(),
+              [this](std::uint32_t a, std::uint32_t b) { return lastUsed_[a] < lastUsed_[b]; });
+    for (std::uint32_t n : evictScratch_) {
+        if (stats_.residentBytes <= options_.byteBudget) break;
+        uploader_->release(n);
+        stats_.residentBytes -= bytes_[n];
+        bytes_[n] = 0;
+        residency_[n] = TileState::Unloaded;
+        ++stats_.evictedTotal;
+    }
+    residentList_.erase(std::remove_if(residentList_.begin(), residentList_.end(),
+                                       [this](std::uint32_t n) { return residency_[n] != TileState::Resident; }),
+                        residentList_.end());
+    stats_.residentTiles = static_cast<std::uint32_t>(residentList_.size());
+}
+
+} // namespace citylod

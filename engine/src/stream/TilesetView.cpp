@@ -1,0 +1,145 @@
+// TilesetView: the per-frame order is documented in citylod/engine/TilesetView.h.
+#include "citylod/engine/TilesetView.h"
+
+#include "../render/TileRenderer.h"
+#include "citylod/engine/ViewState.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace citylod {
+
+struct TilesetView::Store {
+    GpuTileStore gpu;
+};
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+} // namespace
+
+Result<TileTree> readTilesetArgument(const std::filesystem::path& tilesetOrDir) {
+    std::error_code ec;
+    const std::filesystem::path file =
+        std::filesystem::is_directory(tilesetOrDir, ec) ? tilesetOrDir / "tileset.json" : tilesetOrDir;
+    if (!std::filesystem::exists(file, ec))
+        return makeError(ErrorCode::NotFound, file.string() + ": no such tileset file");
+    return readTileset(file);
+}
+
+void assignLevels(const TileTree& tree, LodTree& lod) {
+    const bool hasExtras = std::any_of(tree.nodes.begin(), tree.nodes.end(), [](const TileNode& n) { return n.citylod.has_value(); });
+    if (hasExtras) return;  // makeLodTree took them
+    // Parents precede children (TileTree contract), so a reverse sweep sees every child before its parent.
+    std::vector<int> height(lod.nodes.size(), 0);
+    for (std::size_t i = lod.nodes.size(); i-- > 0;) {
+        const LodNode& n = lod.nodes[i];
+        for (std::uint32_t k = 0; k < n.childCount; ++k)
+            height[i] = std::max(height[i], height[lod.children[n.firstChild + k]] + 1);
+        lod.nodes[i].level = static_cast<std::uint16_t>(std::min(height[i], 65535));
+    }
+}
+
+Box3 nodeWorldBox(const LodNode& n) {
+    Box3 b;
+    if (n.hasBox) {
+        for (int i = 0; i < 8; ++i) {
+            const double sx = (i & 1) ? 1.0 : -1.0, sy = (i & 2) ? 1.0 : -1.0, sz = (i & 4) ? 1.0 : -1.0;
+            b.extend(n.box.center + n.box.halfAxes[0] * sx + n.box.halfAxes[1] * sy + n.box.halfAxes[2] * sz);
+        }
+    } else {
+        b.extend(n.center - glm::dvec3(n.radius));
+        b.extend(n.center + glm::dvec3(n.radius));
+    }
+    return b;
+}
+
+Result<std::unique_ptr<TilesetView>> TilesetView::open(const std::filesystem::path& tilesetOrDir, Renderer& renderer,
+                                                       const TilesetViewOptions& options) {
+    auto tree = readTilesetArgument(tilesetOrDir);
+    if (!tree) return tree.error();
+    return open(std::move(*tree), renderer, options);
+}
+
+Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& renderer, const TilesetViewOptions& options) {
+    std::unique_ptr<TilesetView> v(new TilesetView());
+    v->options_ = options;
+    v->renderer_ = &renderer;
+    v->tree_ = std::move(tree);
+    v->lod_ = makeLodTree(v->tree_);
+    if (auto ok = validateLodTree(v->lod_); !ok)
+        return makeError(ok.error().code, v->tree_.baseDir.string() + ": " + ok.error().message);
+    assignLevels(v->tree_, v->lod_);
+    v->selector_ = std::make_unique<LodSelector>(v->lod_, options.lod);
+    v->store_ = std::unique_ptr<Store>(new Store{GpuTileStore(renderer, v->tree_.nodes.size())});
+    v->streamer_ = std::make_unique<TileStreamer>(v->tree_.nodes.size(), makeFileTileDecoder(v->tree_), v->store_->gpu,
+                                                  options.stream);
+    v->selection_.draw.reserve(v->tree_.nodes.size());
+    return v;
+}
+
+TilesetView::~TilesetView() = default;
+
+void TilesetView::setOptions(const TilesetViewOptions& options) {
+    options_ = options;
+    selector_->setOptions(options.lod);
+    streamer_->setOptions(options.stream);
+}
+
+Box3 TilesetView::bounds() const { return nodeWorldBox(lod_.nodes[lod_.root]); }
+
+const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent, const Camera& camera,
+                                            const RenderSettings& settings) {
+    const auto start = Clock::now();
+    TilesetFrameStats& st = stats_;
+    st = TilesetFrameStats{};
+
+    streamer_->beginFrame();
+    const auto selectStart = Clock::now();
+    const ViewState view = viewFromCamera(camera, std::max(extent.width, 1), std::max(extent.height, 1));
+    selector_->select(view, streamer_->residency(), streamer_->loadsInFlight(), selection_);
+    st.selectMs = msSince(selectStart);
+    streamer_->request(selection_.loads, selection_.draw);
+
+    RenderSettings rs = settings;
+    if (options_.debug == DebugView::Wireframe) rs.wireframe = true;
+    renderer_->beginFrame(framebuffer, extent, camera, rs);
+    for (std::uint32_t n : selection_.draw) {
+        const GpuModel* model = store_->gpu.model(n);
+        if (!model) continue;  // cannot happen: drawn nodes are resident (kept for safety)
+        const int level = lod_.nodes[n].level;
+        ++st.nodesPerLevel[static_cast<std::size_t>(std::min(level, kStatLevels - 1))];
+        DrawOptions d;
+        if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(level), options_.levelTintStrength);
+        renderer_->draw(*model, d);
+    }
+    if (options_.debug == DebugView::Bounds) {
+        // One batch per palette colour, so a frame costs at most kLevelPaletteSize line draws.
+        for (int c = 0; c < kLevelPaletteSize; ++c) {
+            lineScratch_.clear();
+            for (std::uint32_t n : selection_.draw) {
+                const LodNode& node = lod_.nodes[n];
+                if (node.level % kLevelPaletteSize != c) continue;
+                if (node.hasBox) appendBoxLines(node.box, lineScratch_);
+                else appendSphereLines(Sphere{node.center, node.radius}, lineScratch_);
+            }
+            renderer_->drawLines(lineScratch_, levelColor(c));
+        }
+    }
+    st.render = renderer_->endFrame();
+
+    const StreamStats& ss = streamer_->stats();
+    st.uploadMs = ss.uploadMsThisFrame;
+    st.drawnNodes = static_cast<std::uint32_t>(selection_.draw.size());
+    st.residentBytes = ss.residentBytes;
+    st.residentTiles = ss.residentTiles;
+    st.loadsInFlight = ss.loadsInFlight;
+    st.queued = ss.queued;
+    st.loadCandidates = selection_.loadCandidates;
+    st.failedTiles = ss.failedTotal;
+    st.settled = selection_.loadCandidates == 0 && streamer_->idle();
+    st.frameCpuMs = msSince(start);
+    return st;
+}
+
+} // namespace citylod

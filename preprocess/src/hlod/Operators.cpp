@@ -1,0 +1,43 @@
+// The default parent operator "conflate+qem": the union of the children's meshes, conflated by
+// small-triangle removal (seed 002 §3.6, Conflate.h), then QEM-simplified to the level's budget
+// (Simplify.h) and ordered for rendering. Generalization operators of later issues register by level in
+// HlodOptions::operators with the same signature.
+
+#include "citylod/preprocess/Conflate.h"
+#include "citylod/preprocess/Simplify.h"
+
+#include <cmath>
+
+namespace citylod {
+
+Operator defaultOperator(const HlodOptions& options) {
+    Operator op;
+    op.name = "conflate+qem";
+    op.apply = [options](const OperatorInput& in) -> Result<NodeMesh> {
+        NodeMesh merged;
+        std::size_t childTriangles = 0;
+        for (const NodeMesh* c : in.children) {
+            if (!c) return makeError(ErrorCode::Internal, "conflate+qem: level " + std::to_string(in.level) + ": a child mesh is missing");
+            merged.append(*c);
+            childTriangles += c->triangleCount();
+        }
+        ConflateOptions co;
+        co.delta = options.conflationDelta;
+        co.mode = options.crackFreeConflation ? ConflateMode::Collapse : ConflateMode::Remove;
+        ConflateResult conflated = conflate(merged, co);
+        const auto budget = std::size_t(std::floor(options.budgetRatio * double(childTriangles)));
+        NodeMesh mesh = std::move(conflated.mesh);
+        if (mesh.triangleCount() > budget) {
+            SimplifyOptions so;
+            so.targetTriangles = budget;
+            so.maxRelativeError = options.maxSimplifyError;
+            so.lockBorders = options.lockBorders;
+            mesh = simplifyMesh(mesh, so).mesh;
+        }
+        optimizeForRendering(mesh);
+        return mesh;
+    };
+    return op;
+}
+
+} // namespace citylod

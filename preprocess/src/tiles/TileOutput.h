@@ -1,0 +1,32 @@
+#pragma once
+// Internal: the tile tree as plain data, handed to the one translation unit that includes core's Tileset.h.
+// (Tileset.h's citylod::VolumeKind and CityModel.h's citylod::VolumeKind collide, so no file includes both.)
+
+#include "citylod/core/Bounds.h"
+#include "citylod/core/Result.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace citylod::tiles {
+
+struct TileOut {
+    std::int32_t parent = -1;             // index into the vector; parents precede children
+    std::vector<std::uint32_t> children;
+    Box3 box;                             // model local frame
+    double geometricError = 0.0;
+    std::string uri;                      // empty: no content
+    int level = 0;
+    std::string op;
+    Sphere sphere;
+    std::vector<std::string> buildingIds;
+    std::uint64_t triangles = 0;
+};
+
+// Writes tileset.json (3D Tiles 1.1, REPLACE, box volumes, root transform = translation to `origin`).
+Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vector<TileOut>& tiles,
+                              const glm::dvec3& origin, double geometricError);
+
+} // namespace citylod::tiles

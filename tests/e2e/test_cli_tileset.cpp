@@ -1,0 +1,150 @@
+// End-to-end: tilesets through the CLI (render, path, view): the selection completes before the shot,
+// a corrupted tile gives one warning and its parent is drawn, paths render as image sequences.
+#include "ImageCompare.h"
+#include "RunProcess.h"
+#include "TestTileset.h"
+#include "citylod/core/FileIo.h"
+#include "citylod/core/Image.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+using namespace citylod;
+using namespace citylod::test;
+namespace fs = std::filesystem;
+
+namespace {
+ProcessResult runCitylod(std::vector<std::string> args, bool glContext = true) {
+    args.insert(args.begin(), citylodExe());
+    ProcessOptions o;
+    o.timeoutSeconds = 180;
+    o.env.emplace("DISPLAY", std::nullopt);
+    o.env.emplace("WAYLAND_DISPLAY", std::nullopt);
+    if (glContext) {  // Mesa leaks from a module it unloads at exit (see test_cli.cpp)
+        const char* asan = std::getenv("ASAN_OPTIONS");
+        o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
+    }
+    return runProcess(args, o);
+}
+
+fs::path makeTileset(const std::string& name, const TestTilesetOptions& options = {}) {
+    const fs::path dir = fs::path(testOutputDir()) / name;
+    fs::remove_all(dir);
+    auto ts = writeTestTileset(dir, options);
+    EXPECT_TRUE(ts.ok()) << (ts.ok() ? "" : ts.error().message);
+    return dir;
+}
+
+const std::string kCamera = "553.6,-377.4,82.6,532,-268,12";
+} // namespace
+
+TEST(CliTileset, RenderWaitsForTheCompleteSelection) {
+    const fs::path dir = makeTileset("cli-tileset");
+    const fs::path shot = fs::path(testOutputDir()) / "cli-tileset.png";
+    fs::remove(shot);
+    auto r = runCitylod({"render", dir.string(), "--camera", kCamera, "--width", "320", "--height", "240", "--tau",
+                         "60", "--debug", "level", "--out", shot.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("selection complete"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("level 0: 16"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("0 loads in flight"), std::string::npos) << r.out;
+    auto img = loadImage(shot, 4);
+    ASSERT_TRUE(img.ok());
+    EXPECT_EQ(img->width, 320);
+    // Level 0 is red in the colour-by-level view.
+    int red = 0;
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x)
+            red += img->at(x, y)[0] > img->at(x, y)[1] + 60 && img->at(x, y)[0] > img->at(x, y)[2] + 60;
+    EXPECT_GT(red, 2000);
+    // The same tileset through its tileset.json, with the 3D Tiles metric: also fine.
+    auto sse = runCitylod({"render", (dir / "tileset.json").string(), "--metric", "sse", "--width", "160", "--height",
+                           "120", "--out", (fs::path(testOutputDir()) / "cli-tileset-sse.png").string()});
+    EXPECT_EQ(sse.exitCode, 0) << sse.err;
+}
+
+TEST(CliTileset, CorruptTileWarnsOnceAndItsParentIsDrawn) {
+    const fs::path dir = makeTileset("cli-tileset-corrupt", {.corruptLeaf = 5});
+    const fs::path shot = fs::path(testOutputDir()) / "cli-tileset-corrupt.png";
+    auto r = runCitylod({"render", dir.string(), "--camera", kCamera, "--width", "320", "--height", "240", "--tau",
+                         "60", "--frames", "5", "--out", shot.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    int warnings = 0;
+    for (const std::string& line : lines(r.err))
+        if (line.find("warn") != std::string::npos) {
+            ++warnings;
+            EXPECT_NE(line.find("L0_5.glb"), std::string::npos) << line;
+        }
+    EXPECT_EQ(warnings, 1) << r.err;
+    EXPECT_NE(r.out.find("level 0: 12, level 1: 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 failed"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(shot));
+}
+
+TEST(CliTileset, PathThenImageSequence) {
+    const fs::path dir = makeTileset("cli-tileset-path");
+    const fs::path path = fs::path(testOutputDir()) / "cli-tileset-path.json";
+    const fs::path frames = fs::path(testOutputDir()) / "cli-tileset-frames";
+    fs::remove_all(frames);
+    auto p = runCitylod({"path", dir.string(), "--out", path.string()}, false);
+    ASSERT_EQ(p.exitCode, 0) << p.err;
+    auto text = readFileBytes(path);
+    ASSERT_TRUE(text.ok());
+    EXPECT_NE(std::string(text->begin(), text->end()).find("citylod-camera-path"), std::string::npos);
+    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--frames", "4", "--width", "160",
+                         "--height", "120", "--out", frames.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("frame time"), std::string::npos) << r.out;
+    for (int i = 0; i < 4; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", i);
+        EXPECT_TRUE(fs::exists(frames / name)) << name;
+    }
+}
+
+TEST(CliTileset, BadOptionsAreBadInput) {
+    const fs::path dir = makeTileset("cli-tileset-bad");
+    auto r = runCitylod({"render", dir.string(), "--metric", "meters"}, false);
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("--metric meters"), std::string::npos) << r.err;
+    auto missing = runCitylod({"render", (dir / "nope.json").string()}, false);
+    EXPECT_EQ(missing.exitCode, 2);
+    EXPECT_EQ(lines(missing.err).size(), 1u) << missing.err;
+    auto model = runCitylod({"render", "builtin:boxes", "--path", "x.json"}, false);
+    EXPECT_EQ(model.exitCode, 2);
+}
+
+TEST(CliTileset, ViewUnderXvfbShowsTheTilesetWithItsPanel) {
+    if (!fs::exists("/usr/bin/xvfb-run")) GTEST_SKIP() << "xvfb-run not installed (apt-get install xvfb xauth)";
+    const fs::path dir = makeTileset("cli-tileset-view");
+    const fs::path shot = fs::path(testOutputDir()) / "view-tileset-xvfb.png";
+    const fs::path rec = fs::path(testOutputDir()) / "view-tileset-record.json";
+    fs::remove(shot);
+    fs::remove(rec);
+    ProcessOptions o;
+    o.timeoutSeconds = 180;
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
+    auto r = runProcess({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 800x600x24", citylodExe(), "view", dir.string(),
+                         "--width", "400", "--height", "300", "--frames", "60", "--debug", "level", "--screenshot",
+                         shot.string(), "--record", rec.string()},
+                        o);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto img = loadImage(shot, 4);
+    ASSERT_TRUE(img.ok());
+    EXPECT_EQ(img->width, 400);
+    // Tiles in level colours (saturated pixels), and the dark ImGui panel in the top-left corner.
+    int saturated = 0, dark = 0;
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x) {
+            const std::uint8_t* p = img->at(x, y);
+            const int mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
+            saturated += mx > 80 && mx - mn > 60;
+            dark += x < 100 && y < 100 && mx < 70;
+        }
+    EXPECT_GT(saturated, 300);
+    EXPECT_GT(dark, 1000) << "ImGui panel";
+    EXPECT_TRUE(fs::exists(rec)) << r.err;
+}

@@ -1,0 +1,256 @@
+// Streamed tileset rendering (TilesetView) headless: colour-by-level golden images of the generated
+// quadtree at tau = 60, 120 and 400 from one camera, backed by counting level colours in the image
+// (coarser with larger tau), a corrupted tile that keeps its parent drawn, and conformance tilesets.
+#include "GlTestContext.h"
+#include "ImageCompare.h"
+#include "TestTileset.h"
+#include "citylod/engine/Renderer.h"
+#include "citylod/engine/TilesetView.h"
+#include "gl/Framebuffer.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+using namespace citylod;
+using namespace citylod::test;
+
+namespace {
+
+constexpr int kW = 320, kH = 240;
+
+std::filesystem::path tilesetDir(const std::string& name, const TestTilesetOptions& o = {}) {
+    const auto dir = std::filesystem::path(testOutputDir()) / name;
+    std::filesystem::remove_all(dir);
+    auto ts = writeTestTileset(dir, o);
+    EXPECT_TRUE(ts.ok()) << (ts.ok() ? "" : ts.error().message);
+    return dir;
+}
+
+// The block (world centre about (532, -268, 15)) seen from the south, high enough to see every roof.
+Camera blockCamera() {
+    Camera c;
+    c.eye = {553.6, -377.4, 82.6};
+    c.target = {532.0, -268.0, 12.0};
+    c.nearPlane = 1.0;
+    c.farPlane = 1000.0;
+    return c;
+}
+
+RenderSettings greySky() {
+    RenderSettings s;  // neutral sky, so only tiles carry saturated colour
+    s.horizonColor = s.zenithColor = glm::vec3(0.5f);
+    return s;
+}
+
+struct Rendered {
+    Image image;
+    TilesetFrameStats stats;
+    std::vector<std::string> failures;
+    bool settled = false;
+};
+
+// Frames until the selection is complete (every wanted node resident, nothing in flight), then one more.
+Rendered renderSettled(const std::filesystem::path& tileset, const TilesetViewOptions& options, const Camera& camera,
+                       const RenderSettings& settings = greySky()) {
+    Rendered r;
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    EXPECT_TRUE(fb.ok() && renderer.ok());
+    if (!fb || !renderer) return r;
+    auto view = TilesetView::open(tileset, *renderer, options);
+    EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
+    if (!view) return r;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end) {
+        (*view)->frame(fb->id(), {kW, kH}, camera, settings);
+        if ((*view)->settled()) {
+            r.settled = true;
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    r.stats = (*view)->frame(fb->id(), {kW, kH}, camera, settings);
+    r.image = fb->readPixels();
+    r.failures = (*view)->streamer().failures();
+    return r;
+}
+
+// Pixels per level colour: hue within 25 degrees of a palette entry and clearly saturated.
+std::array<std::size_t, kLevelPaletteSize> levelPixels(const Image& img) {
+    std::array<double, kLevelPaletteSize> hues{};
+    for (int l = 0; l < kLevelPaletteSize; ++l) {
+        const glm::vec3 c = levelColor(l);
+        const float mx = std::max({c.x, c.y, c.z}), mn = std::min({c.x, c.y, c.z});
+        float h = mx == c.x ? std::fmod((c.y - c.z) / (mx - mn), 6.0f) : mx == c.y ? (c.z - c.x) / (mx - mn) + 2 : (c.x - c.y) / (mx - mn) + 4;
+        hues[std::size_t(l)] = std::fmod(double(h) * 60.0 + 360.0, 360.0);
+    }
+    std::array<std::size_t, kLevelPaletteSize> count{};
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            const double r = p[0] / 255.0, g = p[1] / 255.0, b = p[2] / 255.0;
+            const double mx = std::max({r, g, b}), mn = std::min({r, g, b});
+            if (mx <= 0.05 || (mx - mn) / mx < 0.35) continue;
+            double h = mx == r ? std::fmod((g - b) / (mx - mn), 6.0) : mx == g ? (b - r) / (mx - mn) + 2 : (r - g) / (mx - mn) + 4;
+            h = std::fmod(h * 60.0 + 360.0, 360.0);
+            int best = -1;
+            double bestD = 25.0;
+            for (int l = 0; l < kLevelPaletteSize; ++l) {
+                double d = std::abs(h - hues[std::size_t(l)]);
+                d = std::min(d, 360.0 - d);
+                if (d < bestD) {
+                    bestD = d;
+                    best = l;
+                }
+            }
+            if (best >= 0) ++count[std::size_t(best)];
+        }
+    return count;
+}
+
+double meanLevel(const std::array<std::size_t, kLevelPaletteSize>& c) {
+    double sum = 0, n = 0;
+    for (int l = 0; l < 3; ++l) {
+        sum += double(l) * double(c[std::size_t(l)]);
+        n += double(c[std::size_t(l)]);
+    }
+    return n > 0 ? sum / n : -1.0;
+}
+
+TilesetViewOptions levelView(double tau) {
+    TilesetViewOptions o;
+    o.lod.pixelThreshold = tau;
+    o.debug = DebugView::Level;
+    return o;
+}
+
+} // namespace
+
+TEST(TilesetRender, ColourByLevelIsCoarserWithLargerTau) {
+    CITYLOD_REQUIRE_GL();
+    const auto dir = tilesetDir("tileset-levels");
+    const ImageTolerance tol{24, 0.02, 3.0, 256};
+    double previousMean = -1.0;
+    std::size_t previousTriangles = ~std::size_t(0);
+    for (const double tau : {60.0, 120.0, 400.0}) {
+        SCOPED_TRACE("tau " + std::to_string(tau));
+        const Rendered r = renderSettled(dir, levelView(tau), blockCamera());
+        ASSERT_TRUE(r.settled);
+        ASSERT_FALSE(r.image.empty());
+        EXPECT_TRUE(r.failures.empty());
+        EXPECT_TRUE(matchesGolden(r.image, "tileset_level_tau" + std::to_string(int(tau)), tol));
+        const auto px = levelPixels(r.image);
+        const std::size_t coloured = px[0] + px[1] + px[2];
+        ASSERT_GT(coloured, std::size_t(kW * kH / 10)) << "the block should fill a good part of the image";
+        // The level the selector drew dominates the image; levels it did not draw are absent.
+        const auto& perLevel = r.stats.nodesPerLevel;
+        for (int l = 0; l < 3; ++l) {
+            if (perLevel[std::size_t(l)] == 0) {
+                EXPECT_LT(px[std::size_t(l)], coloured / 100) << "level " << l << " colour without a drawn node";
+            } else {
+                EXPECT_GT(px[std::size_t(l)], coloured / 50) << "level " << l << " drawn but not visible";
+            }
+        }
+        const double mean = meanLevel(px);
+        EXPECT_GT(mean, previousMean) << "larger tau must render coarser";
+        EXPECT_LE(r.stats.render.triangles, previousTriangles);
+        previousMean = mean;
+        previousTriangles = r.stats.render.triangles;
+        if (tau == 60.0) {
+            EXPECT_EQ(perLevel[0], 16u);
+        }
+        if (tau == 400.0) {
+            EXPECT_EQ(perLevel[2], 1u);
+            EXPECT_EQ(r.stats.drawnNodes, 1u);
+        }
+    }
+}
+
+TEST(TilesetRender, CorruptTileKeepsItsParentDrawn) {
+    CITYLOD_REQUIRE_GL();
+    const auto dir = tilesetDir("tileset-corrupt", {.corruptLeaf = 5});
+    const Rendered r = renderSettled(dir, levelView(60.0), blockCamera());
+    ASSERT_TRUE(r.settled) << "a failed tile must not keep the selection waiting";
+    ASSERT_EQ(r.failures.size(), 1u);
+    EXPECT_NE(r.failures[0].find("L0_5.glb"), std::string::npos) << r.failures[0];
+    // Leaf 5 lives in quadrant 0 (with leaves 0, 1, 4): that quadrant's level-1 node is drawn instead of
+    // its four leaves, the other twelve leaves are drawn as usual. No holes: no sky where the block is.
+    EXPECT_EQ(r.stats.nodesPerLevel[1], 1u);
+    EXPECT_EQ(r.stats.nodesPerLevel[0], 12u);
+    const auto px = levelPixels(r.image);
+    EXPECT_GT(px[1], std::size_t(200));
+    EXPECT_GT(px[0], px[1]);
+}
+
+TEST(TilesetRender, DebugViewsDrawBoundsAndWireframe) {
+    CITYLOD_REQUIRE_GL();
+    const auto dir = tilesetDir("tileset-debug");
+    TilesetViewOptions o = levelView(120.0);
+    const Rendered shaded = renderSettled(dir, o, blockCamera());
+    o.debug = DebugView::Bounds;
+    const Rendered bounds = renderSettled(dir, o, blockCamera());
+    o.debug = DebugView::Wireframe;
+    const Rendered wire = renderSettled(dir, o, blockCamera());
+    ASSERT_FALSE(shaded.image.empty() || bounds.image.empty() || wire.image.empty());
+    // Bounds: same nodes, plus one line batch; level-1 boxes are drawn in green over untinted geometry.
+    EXPECT_EQ(bounds.stats.drawnNodes, shaded.stats.drawnNodes);
+    EXPECT_GT(bounds.stats.render.draws, shaded.stats.render.draws);
+    EXPECT_GT(levelPixels(bounds.image)[1], std::size_t(100)) << "level-1 box edges";
+    // Wireframe: edges only, so most of the block area shows the (grey) sky through it.
+    const auto shadedPx = levelPixels(shaded.image);
+    std::size_t grey = 0;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) grey += wire.image.at(x, y)[0] == shaded.image.at(0, 0)[0];
+    EXPECT_GT(grey, std::size_t(kW * kH) - (shadedPx[0] + shadedPx[1] + shadedPx[2]) / 2);
+    EXPECT_TRUE(matchesGolden(bounds.image, "tileset_bounds_tau120", {24, 0.03, 3.0, 256}));
+}
+
+TEST(TilesetRender, ConformanceTilesetWithGltfContent) {
+    CITYLOD_REQUIRE_GL();
+    CITYLOD_REQUIRE_SHARED_FILE(file, "conformance/3dtiles-validator/tilesets/validTilesetWithValidGltf.json");
+    // A single triangle in a unit box: seen from +x/-y/+z after the y-up -> z-up turn of glTF content.
+    Camera c;
+    c.eye = {2.5, -2.0, 2.0};
+    c.target = {0.5, 0.0, 0.5};
+    c.nearPlane = 0.05;
+    c.farPlane = 50.0;
+    RenderSettings s = greySky();
+    s.cullBackFaces = false;
+    const Rendered r = renderSettled(file, TilesetViewOptions{}, c, s);
+    ASSERT_TRUE(r.settled);
+    EXPECT_TRUE(r.failures.empty()) << r.failures.front();
+    EXPECT_EQ(r.stats.drawnNodes, 1u);
+    EXPECT_EQ(r.stats.render.triangles, 1u);
+    std::size_t lit = 0;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) lit += std::abs(int(r.image.at(x, y)[0]) - int(r.image.at(0, 0)[0])) > 20;
+    EXPECT_GT(lit, std::size_t(500)) << "the triangle covers part of the image";
+}
+
+TEST(TilesetRender, ConformanceTilesetWithGlbContent) {
+    CITYLOD_REQUIRE_GL();
+    // The validator's only valid* tileset with GLB content; its GLB's header length field is wrong (a
+    // validator error), but the content itself is intact, and core's reader accepts it.
+    CITYLOD_REQUIRE_SHARED_FILE(file, "conformance/3dtiles-validator/tilesets/validTilesetWithGlbWithErrors.json");
+    Camera c;
+    c.eye = {2.5, -2.0, 2.0};
+    c.target = {0.5, 0.0, 0.5};
+    c.nearPlane = 0.05;
+    c.farPlane = 50.0;
+    RenderSettings s = greySky();
+    s.cullBackFaces = false;
+    const Rendered r = renderSettled(file, TilesetViewOptions{}, c, s);
+    ASSERT_TRUE(r.settled) << "frames go on";
+    EXPECT_TRUE(r.failures.empty()) << r.failures.front();
+    EXPECT_EQ(r.stats.drawnNodes, 1u);
+    EXPECT_EQ(r.stats.render.triangles, 1u);
+    std::size_t lit = 0;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) lit += std::abs(int(r.image.at(x, y)[0]) - int(r.image.at(0, 0)[0])) > 20;
+    EXPECT_GT(lit, std::size_t(500)) << "the triangle covers part of the image";
+}

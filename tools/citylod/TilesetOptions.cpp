@@ -1,0 +1,76 @@
+#include "TilesetOptions.h"
+
+#include <filesystem>
+
+namespace citylod::cli {
+
+const char* debugViewName(DebugView view) {
+    switch (view) {
+    case DebugView::None: return "none";
+    case DebugView::Level: return "level";
+    case DebugView::Bounds: return "bounds";
+    case DebugView::Wireframe: return "wireframe";
+    }
+    return "none";
+}
+
+Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
+    TilesetViewOptions v;
+    v.lod.pixelThreshold = tau;
+    v.lod.sseThreshold = sse;
+    v.lod.hysteresis = hysteresis;
+    v.lod.maxLoadsInFlight = maxLoads;
+    if (metric == "pixels") v.lod.metric = LodMetric::ScreenPixels;
+    else if (metric == "sse") v.lod.metric = LodMetric::ScreenSpaceError;
+    else return makeError(ErrorCode::InvalidInput, "--metric " + metric + ": expected pixels or sse");
+    if (distance == "depth") v.lod.distance = DistanceMode::ViewDepth;
+    else if (distance == "sphere") v.lod.distance = DistanceMode::SphereDistance;
+    else return makeError(ErrorCode::InvalidInput, "--distance " + distance + ": expected depth or sphere");
+    bool found = false;
+    for (DebugView d : {DebugView::None, DebugView::Level, DebugView::Bounds, DebugView::Wireframe})
+        if (debug == debugViewName(d)) {
+            v.debug = d;
+            found = true;
+        }
+    if (!found) return makeError(ErrorCode::InvalidInput, "--debug " + debug + ": expected none, level, bounds or wireframe");
+    v.stream.uploadBudgetMs = uploadBudgetMs;
+    v.stream.byteBudget = static_cast<std::size_t>(memoryMiB * 1024.0 * 1024.0);
+    v.stream.workerThreads = workers;
+    return v;
+}
+
+void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
+    app.add_option("--tau", o.tau, "Tilesets: pixel threshold (projected diameter in pixels above which a node is "
+                                   "refined; larger is coarser)")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--metric", o.metric, "Tilesets: LoD metric, pixels (projected diameter) or sse (3D Tiles "
+                                         "screen-space error)")
+        ->capture_default_str();
+    app.add_option("--sse", o.sse, "Tilesets: maximum screen-space error in pixels (--metric sse)")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--distance", o.distance, "Tilesets: distance for the metric, depth (view depth) or sphere "
+                                             "(eye to bounding sphere)")
+        ->capture_default_str();
+    app.add_option("--hysteresis", o.hysteresis, "Tilesets: hysteresis as a fraction of the threshold")
+        ->check(CLI::Range(0.0, 0.9))->capture_default_str();
+    app.add_option("--debug", o.debug, "Tilesets: debug view: none, level (colour by level), bounds (bounding "
+                                       "volumes), wireframe")
+        ->capture_default_str();
+    app.add_option("--upload-budget", o.uploadBudgetMs, "Tilesets: GPU upload time per frame in milliseconds")
+        ->check(CLI::NonNegativeNumber)->capture_default_str();
+    app.add_option("--memory", o.memoryMiB, "Tilesets: resident tile memory budget in MiB (LRU eviction above)")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    app.add_option("--workers", o.workers, "Tilesets: decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
+    app.add_option("--max-loads", o.maxLoads, "Tilesets: tile loads in flight at most")
+        ->check(CLI::Range(1u, 1024u))->capture_default_str();
+}
+
+bool isTilesetArgument(const std::string& argument) {
+    if (argument.rfind("builtin:", 0) == 0) return false;
+    std::error_code ec;
+    if (std::filesystem::is_directory(argument, ec)) return true;
+    const std::string ext = std::filesystem::path(argument).extension().string();
+    return ext == ".json" || ext == ".JSON";
+}
+
+} // namespace citylod::cli

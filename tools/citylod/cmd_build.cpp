@@ -1,0 +1,220 @@
+// citylod build: city models (+ roads) -> cluster tree -> HLOD node meshes, atlases, errors -> 3D Tiles 1.1
+// (tileset.json + tiles/<node>.glb). Also the tileset summary `citylod inspect DIR` prints.
+
+#include "Commands.h"
+
+#include "citylod/core/FileIo.h"
+#include "citylod/preprocess/Build.h"
+#include "citylod/preprocess/Clustering.h"
+#include "citylod/preprocess/Readers.h"
+#include "citylod/preprocess/RoadNetwork.h"
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+
+namespace citylod::cli {
+
+namespace {
+struct BuildCliOptions {
+    std::vector<std::string> cities;
+    std::string roads;
+    std::string out;
+    std::string lod = "highest";
+    int threads = 0;
+    bool resume = false;
+    double delta = 0.2;
+    std::string conflation = "collapse";
+    double budgetRatio = 0.5;
+    double maxError = 0.02;
+    double tau = 120.0;
+    double texelFactor = 4.0;
+    int maxAtlas = 4096;
+    int jpegQuality = 85;
+    int maxChildren = 16;
+};
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+std::string fingerprintOf(const BuildCliOptions& o) {
+    std::string f;
+    for (const auto& c : o.cities) {
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(c, ec);
+        const auto time = std::filesystem::last_write_time(c, ec).time_since_epoch().count();
+        f += c + ":" + std::to_string(size) + ":" + std::to_string(time) + ";";
+    }
+    f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
+         ";budget=" + std::to_string(o.budgetRatio) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
+         ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) +
+         ";children=" + std::to_string(o.maxChildren);
+    return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
+}
+
+Result<void> run(const BuildCliOptions& o) {
+    const auto start = std::chrono::steady_clock::now();
+    std::unique_ptr<tbb::global_control> threads;
+    if (o.threads > 0)
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+    ReadOptions ro;
+    ro.lod = o.lod;
+    std::vector<std::filesystem::path> paths(o.cities.begin(), o.cities.end());
+    auto model = readCityModels(paths, ro);
+    if (!model) return model.error();
+    for (const auto& w : model->warnings) spdlog::warn("{}", w);
+    if (model->buildings.empty()) return makeError(ErrorCode::InvalidInput, o.cities[0] + ": contains no buildings to build");
+    if (!o.roads.empty()) {
+        RoadReadOptions rr;
+        rr.targetEpsg = model->epsg;
+        rr.origin = model->origin;
+        const bool osm = o.roads.ends_with(".osm") || o.roads.ends_with(".xml");
+        auto roads = osm ? readRoadsOsm(o.roads, rr) : readRoadsGeoJson(o.roads, rr);
+        if (!roads) return roads.error();
+        for (const auto& w : roads->warnings) spdlog::warn("{}", w);
+        model->roads.insert(model->roads.end(), roads->roads.begin(), roads->roads.end());
+    }
+    const double tRead = secondsSince(start);
+    spdlog::info("read {} buildings, {} roads, {} triangles in {:.2f} s", model->buildings.size(), model->roads.size(),
+                 model->triangleCount(), tRead);
+
+    const auto clusterStart = std::chrono::steady_clock::now();
+    ClusterOptions co;
+    co.tree.maxChildren = o.maxChildren;
+    auto clustering = clusterCity(*model, co);
+    if (!clustering) return clustering.error();
+    const double tCluster = secondsSince(clusterStart);
+    spdlog::info("clustered into {} nodes, {} levels in {:.2f} s", clustering->tree.nodes.size(), clustering->tree.levels, tCluster);
+    if (!clustering->tree.fallback.empty()) spdlog::info("cluster tree: {}", clustering->tree.fallback);
+
+    BuildOptions bo;
+    bo.out = o.out;
+    bo.hlod.conflationDelta = o.delta;
+    bo.hlod.crackFreeConflation = o.conflation == "collapse";
+    bo.hlod.budgetRatio = o.budgetRatio;
+    bo.hlod.maxSimplifyError = o.maxError;
+    bo.tau = o.tau;
+    bo.texelFactor = o.texelFactor;
+    bo.atlas.maxSide = o.maxAtlas;
+    bo.jpegQuality = o.jpegQuality;
+    bo.resume = o.resume;
+    bo.fingerprint = fingerprintOf(o);
+    const auto buildStart = std::chrono::steady_clock::now();
+    auto report = buildTileset(*model, clustering->tree, bo);
+    if (!report) return report.error();
+    const double tBuild = secondsSince(buildStart);
+
+    std::printf("%zu buildings -> %zu nodes (%zu written, %zu resumed) -> %s\n", model->buildings.size(),
+                clustering->tree.nodes.size(), report->nodesWritten, report->nodesResumed, report->tileset.string().c_str());
+    std::printf("%-6s %8s %10s %12s %10s %12s %s\n", "level", "nodes", "triangles", "bytes", "max atlas", "texels", "error (m)");
+    for (const auto& l : report->levels)
+        std::printf("%-6d %8zu %10zu %12zu %10d %12zu %.3f .. %.3f\n", l.level, l.nodes, l.triangles, l.bytes, l.largestAtlasSide,
+                    l.atlasTexels, l.minError, l.maxError);
+    std::printf("conflation boundary edges on level-1 input: %zu; after collapse (default): %zu; after remove (paper): %zu\n",
+                report->boundaryEdgesInput, report->boundaryEdgesCollapse, report->boundaryEdgesRemove);
+    if (report->missingTextureWarnings) std::printf("missing textures drawn flat: %zu\n", report->missingTextureWarnings);
+    std::printf("time: read %.2f s, cluster %.2f s, build %.2f s (thread-seconds: meshes %.2f, atlas %.2f, error %.2f, "
+                "glb+write %.2f), total %.2f s\n",
+                tRead, tCluster, tBuild, report->secondsMeshes, report->secondsAtlas, report->secondsError,
+                report->secondsWrite, secondsSince(start));
+    return {};
+}
+} // namespace
+
+Result<void> inspectTileset(const std::string& path, bool json) {
+    std::filesystem::path p = path;
+    if (std::filesystem::is_directory(p)) p /= "tileset.json";
+    auto bytes = readFileBytes(p);
+    if (!bytes) return bytes.error();
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(bytes->begin(), bytes->end());
+    } catch (const std::exception& e) {
+        return makeError(ErrorCode::InvalidInput, p.string() + ": not JSON: " + e.what());
+    }
+    struct Level { std::size_t nodes = 0, triangles = 0, bytes = 0, withContent = 0; double minE = 1e300, maxE = 0; };
+    std::map<int, Level> levels;
+    std::size_t total = 0;
+    std::function<Result<void>(const nlohmann::json&, int, const std::string&)> walk =
+        [&](const nlohmann::json& t, int depth, const std::string& where) -> Result<void> {
+        if (!t.is_object() || !t.contains("geometricError") || !t["geometricError"].is_number())
+            return makeError(ErrorCode::InvalidInput, p.string() + ": " + where + ": a tile without a numeric geometricError");
+        int level = depth;
+        std::size_t tris = 0;
+        if (t.contains("extras") && t["extras"].contains("citylod")) {
+            level = t["extras"]["citylod"].value("level", depth);
+            tris = t["extras"]["citylod"].value("triangleCount", std::size_t(0));
+        }
+        Level& l = levels[level];
+        ++l.nodes;
+        ++total;
+        l.triangles += tris;
+        const double e = t["geometricError"].get<double>();
+        l.minE = std::min(l.minE, e), l.maxE = std::max(l.maxE, e);
+        if (t.contains("content") && t["content"].contains("uri")) {
+            ++l.withContent;
+            std::error_code ec;
+            const auto size = std::filesystem::file_size(p.parent_path() / t["content"]["uri"].get<std::string>(), ec);
+            if (!ec) l.bytes += size;
+        }
+        if (t.contains("children"))
+            for (std::size_t c = 0; c < t["children"].size(); ++c)
+                if (auto r = walk(t["children"][c], depth + 1, where + "/children/" + std::to_string(c)); !r) return r;
+        return {};
+    };
+    if (!j.contains("root")) return makeError(ErrorCode::InvalidInput, p.string() + ": no root tile");
+    if (auto r = walk(j["root"], 0, "/root"); !r) return r;
+    if (json) {
+        nlohmann::json o;
+        o["file"] = p.string();
+        o["tiles"] = total;
+        for (const auto& [lv, l] : levels)
+            o["levels"].push_back({{"level", lv}, {"nodes", l.nodes}, {"triangles", l.triangles}, {"bytes", l.bytes},
+                                   {"minError", l.minE}, {"maxError", l.maxE}});
+        std::printf("%s\n", o.dump(2).c_str());
+        return {};
+    }
+    std::printf("%s: %zu tiles\n", p.string().c_str(), total);
+    std::printf("%-6s %8s %10s %12s %s\n", "level", "nodes", "triangles", "bytes", "geometric error (m)");
+    for (const auto& [lv, l] : levels)
+        std::printf("%-6d %8zu %10zu %12zu %.3f .. %.3f\n", lv, l.nodes, l.triangles, l.bytes, l.minE, l.maxE);
+    return {};
+}
+
+Command registerBuild(CLI::App& app) {
+    auto o = std::make_shared<BuildCliOptions>();
+    CLI::App* sub = app.add_subcommand(
+        "build", "Build the HLOD tileset (3D Tiles 1.1: tileset.json + tiles/<node>.glb): cluster the buildings, conflate "
+                 "and simplify a mesh per node, pack a texture atlas per node, measure geometric errors");
+    sub->add_option("cities", o->cities, "City model files (CityJSON, CityJSONSeq, CityGML, glTF, OBJ, GeoJSON); several "
+                                         "are merged into the first one's frame")->required();
+    sub->add_option("--roads", o->roads, "Road network: GeoJSON LineStrings or OSM XML with highway tags (road cells)");
+    sub->add_option("-o,--out", o->out, "Output folder (tileset.json, tiles/, build-manifest.json)")->required();
+    sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    sub->add_option("--lod", o->lod, "LoD per building: highest, lowest or e.g. 2.2")->capture_default_str();
+    sub->add_flag("--resume", o->resume, "Keep the nodes an interrupted build already wrote (GLB present and matching the manifest)");
+    sub->add_option("--delta", o->delta, "Conflation: triangles below delta x mean triangle area go (seed 002 eq. 6)")
+        ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+    sub->add_option("--conflation", o->conflation, "collapse: small triangles' shortest edges collapse (closed meshes stay "
+                                                   "closed); remove: the paper's deletion (leaves cracks)")
+        ->check(CLI::IsMember({"collapse", "remove"}))->capture_default_str();
+    sub->add_option("--budget-ratio", o->budgetRatio, "A parent keeps at most this share of its children's triangles (QEM)")
+        ->check(CLI::Range(0.01, 1.0))->capture_default_str();
+    sub->add_option("--max-error", o->maxError, "Largest QEM error relative to the node's extent")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    sub->add_option("--tau", o->tau, "Pixel threshold of refinement: a non-leaf node's atlas holds at most (tau*k)^2 texels")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    sub->add_option("--texel-factor", o->texelFactor, "k in (tau*k)^2")->check(CLI::PositiveNumber)->capture_default_str();
+    sub->add_option("--max-atlas", o->maxAtlas, "Largest atlas side (texels)")->check(CLI::Range(64, 16384))->capture_default_str();
+    sub->add_option("--jpeg-quality", o->jpegQuality, "JPEG quality of the atlases")->check(CLI::Range(1, 100))->capture_default_str();
+    sub->add_option("--max-children", o->maxChildren, "Largest fan-out of the cluster tree")->check(CLI::Range(2, 1024))->capture_default_str();
+    return [o] { return run(*o); };
+}
+
+} // namespace citylod::cli
