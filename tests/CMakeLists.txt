@@ -45,7 +45,8 @@ citylod_test_suite(citylod_gl_tests LABEL gl
 target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
 if(TARGET citylod)
-  citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp)
+  citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp
+          e2e/test_cli_cluster.cpp)
   add_dependencies(citylod_e2e_tests citylod)
 endif()
 

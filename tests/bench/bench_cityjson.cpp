@@ -10,6 +10,8 @@
 #include "ImageCompare.h"
 
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <simdjson.h>
 
@@ -65,18 +67,34 @@ std::string delftText() {
     return bytes ? std::string(bytes->begin(), bytes->end()) : std::string();
 }
 
+// Arg 2: any CityJSON file named by CITYLOD_BENCH_CITYJSON (e.g. a generated 60,000-building district),
+// with its building count in CITYLOD_BENCH_BUILDINGS (default 60000); skipped when unset.
+std::string fileText() {
+    const char* path = std::getenv("CITYLOD_BENCH_CITYJSON");
+    if (!path || !*path) return {};
+    auto bytes = citylod::readFileBytes(path);
+    return bytes ? std::string(bytes->begin(), bytes->end()) : std::string();
+}
+
 const std::string& input(int which) {
     static const std::string delft = delftText();
+    static const std::string file = fileText();  // empty unless CITYLOD_BENCH_CITYJSON is set
+    if (which == 2) return file;
     return which == 0 ? delft : syntheticDistrict();
 }
 
-constexpr double kBuildings[2] = {160.0, 20000.0};  // Building objects in each input
+double buildingsIn(int which) {
+    if (which == 0) return 160.0;  // Building objects in Delft
+    if (which == 1) return 20000.0;
+    const char* n = std::getenv("CITYLOD_BENCH_BUILDINGS");
+    return n && *n ? std::atof(n) : 60000.0;
+}
 
 double heapBytes() { return double(mallinfo2().uordblks); }
 
 void setCounters(benchmark::State& state, int which, double heldBytes) {
     state.counters["buildings_per_s"] =
-        benchmark::Counter(kBuildings[which], benchmark::Counter::kIsIterationInvariantRate);
+        benchmark::Counter(buildingsIn(which), benchmark::Counter::kIsIterationInvariantRate);
     state.counters["MB_per_s"] =
         benchmark::Counter(double(input(which).size()) / 1e6, benchmark::Counter::kIsIterationInvariantRate);
     state.counters["doc_heap_MB"] = heldBytes / 1e6;
@@ -85,7 +103,7 @@ void setCounters(benchmark::State& state, int which, double heldBytes) {
 
 void BM_CityJson_ParseSimdjson(benchmark::State& state) {
     const int which = int(state.range(0));
-    if (input(which).empty()) return state.SkipWithError("shared data missing");
+    if (input(which).empty()) return state.SkipWithError("input missing (shared data, or CITYLOD_BENCH_CITYJSON unset)");
     const simdjson::padded_string padded(input(which));
     double held = 0.0;
     for (auto _ : state) {
@@ -101,7 +119,7 @@ void BM_CityJson_ParseSimdjson(benchmark::State& state) {
 
 void BM_CityJson_ParseNlohmann(benchmark::State& state) {
     const int which = int(state.range(0));
-    if (input(which).empty()) return state.SkipWithError("shared data missing");
+    if (input(which).empty()) return state.SkipWithError("input missing (shared data, or CITYLOD_BENCH_CITYJSON unset)");
     double held = 0.0;
     for (auto _ : state) {
         const double before = heapBytes();
@@ -115,7 +133,7 @@ void BM_CityJson_ParseNlohmann(benchmark::State& state) {
 // The whole reader: parse, validate, merge parts, triangulate.
 void BM_CityJson_ReadCityModel(benchmark::State& state) {
     const int which = int(state.range(0));
-    if (input(which).empty()) return state.SkipWithError("shared data missing");
+    if (input(which).empty()) return state.SkipWithError("input missing (shared data, or CITYLOD_BENCH_CITYJSON unset)");
     double held = 0.0;
     for (auto _ : state) {
         const double before = heapBytes();
@@ -130,6 +148,6 @@ void BM_CityJson_ReadCityModel(benchmark::State& state) {
 } // namespace
 
 // Arg 0: Delft (real, 1.4 MB, 160 buildings among 570 objects); arg 1: synthetic 20,000 houses.
-BENCHMARK(BM_CityJson_ParseSimdjson)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CityJson_ParseNlohmann)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CityJson_ReadCityModel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CityJson_ParseSimdjson)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CityJson_ParseNlohmann)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CityJson_ReadCityModel)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);

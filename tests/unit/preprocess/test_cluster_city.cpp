@@ -105,3 +105,27 @@ TEST(ClusterCity, RealZurichClustersAndDrawsItsMap) {
     ASSERT_TRUE(writeClusterTreeJson(dir / "zurich-cluster.json", *model, *r).ok());
     EXPECT_GT(std::filesystem::file_size(dir / "zurich-cluster.svg"), 1000u);
 }
+
+TEST(ClusterCity, RealDelftUsesItsRoadSurfacesAsTheNetwork) {
+    // Delft models its streets as CityJSON Road objects; their outlines become the road network, so the
+    // 160 buildings fall into road cells (no fallback) and every level partitions them.
+    CITYLOD_REQUIRE_SHARED_FILE(path, "cityjson/cjio-testdata/delft.json");
+    auto model = readCityModel(path);
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    ASSERT_EQ(model->buildings.size(), 160u);
+    ASSERT_FALSE(model->roads.empty());
+    auto r = clusterCity(*model);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(r->tree.fallback.empty()) << r->tree.fallback;
+    EXPECT_FALSE(r->cells.levels.empty());
+    EXPECT_GT(r->proximity.size(), 100u);  // terraced rows: many neighbours
+    expectPartitionAtEveryLevel(r->tree, 160);
+    // Groups are real: far fewer than buildings, and none spans two finest cells.
+    std::set<int> groups(r->groupOfBuilding.begin(), r->groupOfBuilding.end());
+    EXPECT_LT(groups.size(), 80u);
+    const auto& cellOf = r->cells.levels.front().cellOfBuilding;
+    for (std::size_t a = 0; a < 160; ++a)
+        for (std::size_t b = a + 1; b < 160; ++b)
+            if (r->groupOfBuilding[a] == r->groupOfBuilding[b]) EXPECT_EQ(cellOf[a], cellOf[b]);
+    ASSERT_TRUE(writeClusterSvg(std::filesystem::path(test::testOutputDir()) / "delft-cluster.svg", *model, *r).ok());
+}
