@@ -46,7 +46,7 @@ target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/s
 
 if(TARGET citylod)
   citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp
-          e2e/test_cli_cluster.cpp)
+          e2e/test_cli_cluster.cpp e2e/test_cli_build.cpp)
   add_dependencies(citylod_e2e_tests citylod)
 endif()
 

@@ -35,6 +35,7 @@ struct BuildCliOptions {
     double tau = 120.0;
     double texelFactor = 4.0;
     int maxAtlas = 4096;
+    std::size_t leafTexels = 512 * 512;
     int jpegQuality = 85;
     int maxChildren = 16;
 };
@@ -53,7 +54,7 @@ std::string fingerprintOf(const BuildCliOptions& o) {
     }
     f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
          ";budget=" + std::to_string(o.budgetRatio) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
-         ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) +
+         ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) + ";leaf=" + std::to_string(o.leafTexels) +
          ";children=" + std::to_string(o.maxChildren);
     return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
 }
@@ -102,6 +103,7 @@ Result<void> run(const BuildCliOptions& o) {
     bo.tau = o.tau;
     bo.texelFactor = o.texelFactor;
     bo.atlas.maxSide = o.maxAtlas;
+    bo.leafTexelBudget = o.leafTexels;
     bo.jpegQuality = o.jpegQuality;
     bo.resume = o.resume;
     bo.fingerprint = fingerprintOf(o);
@@ -212,6 +214,9 @@ Command registerBuild(CLI::App& app) {
         ->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_option("--texel-factor", o->texelFactor, "k in (tau*k)^2")->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_option("--max-atlas", o->maxAtlas, "Largest atlas side (texels)")->check(CLI::Range(64, 16384))->capture_default_str();
+    sub->add_option("--leaf-texels", o->leafTexels, "Most texels in a leaf's atlas (leaves have no pixel bound; repeated "
+                                                     "UVs are baked, which multiplies texels)")
+        ->check(CLI::Range(std::size_t(16), std::size_t(1) << 26))->capture_default_str();
     sub->add_option("--jpeg-quality", o->jpegQuality, "JPEG quality of the atlases")->check(CLI::Range(1, 100))->capture_default_str();
     sub->add_option("--max-children", o->maxChildren, "Largest fan-out of the cluster tree")->check(CLI::Range(2, 1024))->capture_default_str();
     return [o] { return run(*o); };

@@ -185,7 +185,8 @@ Command registerInspect(CLI::App& app) {
                    "object types, LoDs, semantics and CRS");
     sub->add_option("model", o->model,
                     std::string(kModelArgumentHelp) +
-                        ", or a city model (CityJSON .json, CityJSONSeq .city.jsonl, CityGML .gml, OBJ, GeoJSON)")
+                        ", or a city model (CityJSON .json, CityJSONSeq .city.jsonl, CityGML .gml, OBJ, GeoJSON), "
+                        "or a tileset (a `citylod build` folder or its tileset.json: nodes, triangles, bytes, error per level)")
         ->required();
     sub->add_flag("--json", o->json, "Print JSON instead of a table");
     sub->add_option("--lod", o->lod, "City models: LoD per building: highest, lowest or an exact one such as 2.2")
