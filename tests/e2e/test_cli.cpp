@@ -23,15 +23,7 @@ ProcessResult runCitylod(std::vector<std::string> args, ProcessOptions o = {}) {
     return runProcess(args, o);
 }
 
-// Under the sanitizer build, Mesa's driver leaks a few bytes from a module it unloads at exit, which
-// LeakSanitizer cannot attribute (and so cannot suppress). Runs that create a GL context turn leak
-// checking off; address and UB checks stay on, and every bad-input run keeps leak checking.
-ProcessOptions withGlContext() {
-    ProcessOptions o;
-    const char* asan = std::getenv("ASAN_OPTIONS");
-    o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
-    return o;
-}
+ProcessOptions withGlContext() { return glContextOptions(); }
 
 void expectBadInput(const ProcessResult& r, const std::string& mustMention) {
     EXPECT_EQ(r.exitCode, 2) << "stderr: " << r.err;

@@ -18,14 +18,10 @@ namespace fs = std::filesystem;
 namespace {
 ProcessResult runCitylod(std::vector<std::string> args, bool glContext = true) {
     args.insert(args.begin(), citylodExe());
-    ProcessOptions o;
+    ProcessOptions o = glContext ? glContextOptions(180) : ProcessOptions{};
     o.timeoutSeconds = 180;
     o.env.emplace("DISPLAY", std::nullopt);
     o.env.emplace("WAYLAND_DISPLAY", std::nullopt);
-    if (glContext) {  // Mesa leaks from a module it unloads at exit (see test_cli.cpp)
-        const char* asan = std::getenv("ASAN_OPTIONS");
-        o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
-    }
     return runProcess(args, o);
 }
 
@@ -123,10 +119,7 @@ TEST(CliTileset, ViewUnderXvfbShowsTheTilesetWithItsPanel) {
     const fs::path rec = fs::path(testOutputDir()) / "view-tileset-record.json";
     fs::remove(shot);
     fs::remove(rec);
-    ProcessOptions o;
-    o.timeoutSeconds = 180;
-    const char* asan = std::getenv("ASAN_OPTIONS");
-    o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
+    const ProcessOptions o = glContextOptions(180);
     auto r = runProcess({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 800x600x24", citylodExe(), "view", dir.string(),
                          "--width", "400", "--height", "300", "--frames", "60", "--debug", "level", "--screenshot",
                          shot.string(), "--record", rec.string()},

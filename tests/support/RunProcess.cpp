@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <thread>
@@ -17,6 +18,14 @@ extern char** environ;
 namespace citylod::test {
 
 std::string citylodExe() { return CITYLOD_EXE; }
+
+ProcessOptions glContextOptions(int timeoutSeconds) {
+    ProcessOptions o;
+    o.timeoutSeconds = timeoutSeconds;
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    o.env["ASAN_OPTIONS"] = std::string(asan ? asan : "") + ":detect_leaks=0";
+    return o;
+}
 
 std::vector<std::string> lines(const std::string& text) {
     std::vector<std::string> out;

@@ -24,6 +24,11 @@ struct ProcessOptions {
 
 ProcessResult runProcess(const std::vector<std::string>& argv, const ProcessOptions& options = {});
 
+// Options for a run that creates a GL context. Under the sanitizer build, Mesa's driver leaks a few bytes
+// from a module it unloads at exit, which LeakSanitizer cannot attribute (so cannot suppress): such runs
+// turn leak checking off; address and UB checks stay on, and runs without GL keep leak checking.
+ProcessOptions glContextOptions(int timeoutSeconds = 300);
+
 // Path of the citylod executable under test (CITYLOD_EXE).
 std::string citylodExe();
 
