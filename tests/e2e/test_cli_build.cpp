@@ -5,6 +5,8 @@
 #include "RunProcess.h"
 #include "citylod/core/FileIo.h"
 
+#include "ImageCompare.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -19,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 const fs::path& workDir() {
     static const fs::path d = [] {
-        const fs::path p = fs::temp_directory_path() / "citylod_e2e_build";
+        const fs::path p = fs::path(processScratchDir("e2e_build"));
         fs::remove_all(p);
         auto r = runProcess({citylodExe(), "generate", "-n", "200", "--interiors", "0", "--texture-size", "64", "--out",
                              (p / "in").string()});

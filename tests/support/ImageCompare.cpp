@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include <unistd.h>
+
 namespace citylod::test {
 
 namespace fs = std::filesystem;
@@ -70,6 +72,10 @@ std::string testOutputDir() {
     std::error_code ec;
     fs::create_directories(dir, ec);
     return dir.string();
+}
+
+std::string processScratchDir(const std::string& name) {
+    return (fs::path(testOutputDir()) / (name + "-" + std::to_string(::getpid()))).string();
 }
 
 std::string sharedDataDir() {

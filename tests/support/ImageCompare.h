@@ -42,6 +42,9 @@ Image differenceImage(const Image& actual, const Image& expected, int pixelThres
 
 // Folder for files tests write (build/test-output), created on demand.
 std::string testOutputDir();
+// A folder under testOutputDir() unique to this process (ctest runs tests of one binary as parallel
+// processes, so a fixed name would be shared by concurrent tests). Not created.
+std::string processScratchDir(const std::string& name);
 // The shared third-party data folder (CITYLOD_SHARED_DATA); empty when it does not exist.
 std::string sharedDataDir();
 

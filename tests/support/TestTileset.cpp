@@ -113,7 +113,7 @@ Result<TestTileset> writeTestTileset(const std::filesystem::path& dir, const Tes
                              std::uint64_t triangles) {
         TileNode n;
         n.parent = parent;
-        n.boundingVolume.kind = VolumeKind::Box;
+        n.boundingVolume.kind = BoundingVolumeKind::Box;
         n.boundingVolume.box.center = 0.5 * (bounds.min + bounds.max);
         const glm::dvec3 h = 0.5 * (bounds.max - bounds.min);
         n.boundingVolume.box.halfAxes = glm::dmat3(h.x, 0, 0, 0, h.y, 0, 0, 0, h.z);

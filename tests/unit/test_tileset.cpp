@@ -45,7 +45,7 @@ TEST(Tileset, RoundTripKeepsNodesBoundsAndExtras) {
     t.nodes[0].citylod = CitylodExtras{2, "morphology", {{10, 20, 5}, 23.0}, {"b1", "b2", "b/3"}, 12345};
     for (int i = 1; i <= 2; ++i) {
         t.nodes[i].parent = 0;
-        t.nodes[i].boundingVolume.kind = VolumeKind::Sphere;
+        t.nodes[i].boundingVolume.kind = BoundingVolumeKind::Sphere;
         t.nodes[i].boundingVolume.sphere = {{5.0 * i, 3, 1}, 4.0};
         t.nodes[i].geometricError = 0.0;
         t.nodes[i].contentUri = "tiles/" + std::to_string(i) + ".glb";
@@ -184,7 +184,7 @@ TEST(Tileset, BoundingSpheresContainTheirVolumes) {
     EXPECT_NEAR(worldBoundingSphere(n).center.x, 2.0, 1e-12);
     // A region: every corner and the centre of the region (at both heights) lies inside its sphere.
     TileNode g;
-    g.boundingVolume.kind = VolumeKind::Region;
+    g.boundingVolume.kind = BoundingVolumeKind::Region;
     g.boundingVolume.region = {0.1, 0.8, 0.1003, 0.8002, 0.0, 80.0};
     const Sphere s = worldBoundingSphere(g);
     for (double lon : {0.1, 0.10015, 0.1003})

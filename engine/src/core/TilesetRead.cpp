@@ -97,7 +97,7 @@ Result<BoundingVolume> readVolume(const Json& v, const std::string& file, const 
     if (auto it = v.find("box"); it != v.end()) {
         double b[12];
         if (auto r = numberArray(*it, 12, b, file, ptr + "/box"); !r) return r.error();
-        bv.kind = VolumeKind::Box;
+        bv.kind = BoundingVolumeKind::Box;
         bv.box.center = {b[0], b[1], b[2]};
         bv.box.halfAxes = glm::dmat3(b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11]);
         return bv;
@@ -106,7 +106,7 @@ Result<BoundingVolume> readVolume(const Json& v, const std::string& file, const 
         double s[4];
         if (auto r = numberArray(*it, 4, s, file, ptr + "/sphere"); !r) return r.error();
         if (s[3] < 0.0) return invalid(file, ptr + "/sphere/3", "sphere radius is negative");
-        bv.kind = VolumeKind::Sphere;
+        bv.kind = BoundingVolumeKind::Sphere;
         bv.sphere = {{s[0], s[1], s[2]}, s[3]};
         return bv;
     }
@@ -124,7 +124,7 @@ Result<BoundingVolume> readVolume(const Json& v, const std::string& file, const 
         }
         if (g[1] > g[3]) return invalid(file, ptr + "/region", "south is greater than north");
         if (g[4] > g[5]) return invalid(file, ptr + "/region", "minimum height is greater than maximum height");
-        bv.kind = VolumeKind::Region;
+        bv.kind = BoundingVolumeKind::Region;
         bv.region = {g[0], g[1], g[2], g[3], g[4], g[5]};
         return bv;
     }
@@ -146,7 +146,7 @@ Result<BoundingVolume> readVolume(const Json& v, const std::string& file, const 
             h[i] = *d;
         }
         if (h[0] > h[1]) return invalid(file, p, "minimumHeight is greater than maximumHeight");
-        bv.kind = VolumeKind::S2;
+        bv.kind = BoundingVolumeKind::S2;
         bv.s2 = {*cell, h[0], h[1]};
         return bv;
     }

@@ -83,16 +83,16 @@ Sphere boxSphere(const OrientedBox& b) {
 Sphere worldBoundingSphere(const TileNode& node) {
     if (node.citylod) return transformSphere(node.citylod->sphere, node.worldTransform);
     switch (node.boundingVolume.kind) {
-    case VolumeKind::Box: return boxSphere(*worldBoundingBox(node));  // exact after the transform
-    case VolumeKind::Sphere: return transformSphere(node.boundingVolume.sphere, node.worldTransform);
-    case VolumeKind::Region: return regionSphere(node.boundingVolume.region);
-    case VolumeKind::S2: return s2Sphere(node.boundingVolume.s2);
+    case BoundingVolumeKind::Box: return boxSphere(*worldBoundingBox(node));  // exact after the transform
+    case BoundingVolumeKind::Sphere: return transformSphere(node.boundingVolume.sphere, node.worldTransform);
+    case BoundingVolumeKind::Region: return regionSphere(node.boundingVolume.region);
+    case BoundingVolumeKind::S2: return s2Sphere(node.boundingVolume.s2);
     }
     return {};
 }
 
 std::optional<OrientedBox> worldBoundingBox(const TileNode& node) {
-    if (node.boundingVolume.kind != VolumeKind::Box) return std::nullopt;
+    if (node.boundingVolume.kind != BoundingVolumeKind::Box) return std::nullopt;
     const glm::dmat3 linear(node.worldTransform);
     OrientedBox b;
     b.center = glm::dvec3(node.worldTransform * glm::dvec4(node.boundingVolume.box.center, 1.0));

@@ -29,26 +29,26 @@ Json numbers(std::initializer_list<double> values) {
 Result<Json> volumeJson(const BoundingVolume& bv, std::uint32_t node) {
     Json out = Json::object();
     switch (bv.kind) {
-    case VolumeKind::Box: {
+    case BoundingVolumeKind::Box: {
         const auto& c = bv.box.center;
         const auto& h = bv.box.halfAxes;
         if (!finite(c) || !finite(h[0]) || !finite(h[1]) || !finite(h[2])) return bad(node, "box is not finite");
         out["box"] = numbers({c.x, c.y, c.z, h[0].x, h[0].y, h[0].z, h[1].x, h[1].y, h[1].z, h[2].x, h[2].y, h[2].z});
         break;
     }
-    case VolumeKind::Sphere:
+    case BoundingVolumeKind::Sphere:
         if (!finite(bv.sphere.center) || !std::isfinite(bv.sphere.radius) || bv.sphere.radius < 0.0)
             return bad(node, "sphere is not finite or has a negative radius");
         out["sphere"] = numbers({bv.sphere.center.x, bv.sphere.center.y, bv.sphere.center.z, bv.sphere.radius});
         break;
-    case VolumeKind::Region: {
+    case BoundingVolumeKind::Region: {
         const GeoRegion& g = bv.region;
         for (double v : {g.west, g.south, g.east, g.north, g.minimumHeight, g.maximumHeight})
             if (!std::isfinite(v)) return bad(node, "region is not finite");
         out["region"] = numbers({g.west, g.south, g.east, g.north, g.minimumHeight, g.maximumHeight});
         break;
     }
-    case VolumeKind::S2:
+    case BoundingVolumeKind::S2:
         if (!std::isfinite(bv.s2.minimumHeight) || !std::isfinite(bv.s2.maximumHeight)) return bad(node, "S2 heights are not finite");
         out["extensions"]["3DTILES_bounding_volume_S2"] = Json{{"token", s2TokenFromCell(bv.s2.cellId)},
                                                              {"minimumHeight", bv.s2.minimumHeight},
@@ -129,7 +129,7 @@ Result<std::string> tilesetToJson(const TileTree& tree) {
     for (const std::string& e : tree.extensionsRequired)
         if (e != "3DTILES_content_gltf" && e != "3DTILES_bounding_volume_S2") required.push_back(e);  // gltf: core in 1.1
     for (const TileNode& n : tree.nodes)
-        if (n.boundingVolume.kind == VolumeKind::S2) {
+        if (n.boundingVolume.kind == BoundingVolumeKind::S2) {
             required.push_back("3DTILES_bounding_volume_S2");
             break;
         }

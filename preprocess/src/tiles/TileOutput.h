@@ -1,6 +1,6 @@
 #pragma once
 // Internal: the tile tree as plain data, handed to the one translation unit that includes core's Tileset.h.
-// (Tileset.h's citylod::VolumeKind and CityModel.h's citylod::VolumeKind collide, so no file includes both.)
+// (It keeps the tileset-facing code apart from the city-model-facing code.)
 
 #include "citylod/core/Bounds.h"
 #include "citylod/core/Result.h"

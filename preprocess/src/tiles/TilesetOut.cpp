@@ -20,7 +20,7 @@ Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vect
         TileNode& t = tree.nodes[k];
         t.parent = s.parent;
         t.children = s.children;
-        t.boundingVolume.kind = VolumeKind::Box;
+        t.boundingVolume.kind = BoundingVolumeKind::Box;
         Box3 box = s.box;
         if (box.empty()) box.extend(glm::dvec3(0.0));
         t.boundingVolume.box.center = box.center();

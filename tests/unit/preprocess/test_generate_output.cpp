@@ -5,6 +5,8 @@
 #include "citylod/preprocess/Generate.h"
 #include "citylod/preprocess/Readers.h"
 
+#include "ImageCompare.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -22,7 +24,7 @@ constexpr std::size_t kN = 60;
 
 const fs::path& outDir() {
     static const fs::path dir = [] {
-        const fs::path d = fs::temp_directory_path() / "citylod_test_generate_output";
+        const fs::path d = fs::path(citylod::test::processScratchDir("generate_output"));
         fs::remove_all(d);
         GenerateConfig c;
         c.buildings = kN;

@@ -8,6 +8,8 @@
 #include "citylod/preprocess/Readers.h"
 #include "citylod/preprocess/RoadNetwork.h"
 
+#include "ImageCompare.h"
+
 #include <gtest/gtest.h>
 
 using namespace citylod;
@@ -57,7 +59,7 @@ BuiltInfo buildFrom(const fs::path& city, const fs::path& roads, const fs::path&
 
 const BuiltInfo& builtDistrict() {
     static const BuiltInfo b = [] {
-        const fs::path dir = fs::temp_directory_path() / "citylod_hlod_district";
+        const fs::path dir = fs::path(citylod::test::processScratchDir("hlod_district"));
         gen::GenerateConfig g;
         g.buildings = 100;
         g.interiors = 0;
@@ -70,7 +72,7 @@ const BuiltInfo& builtDistrict() {
 }
 
 BuiltInfo buildRealFile(const std::string& file, const std::string& name, std::size_t leafTexelBudget) {
-    return buildFrom(file, {}, fs::temp_directory_path() / ("citylod_hlod_" + name), leafTexelBudget);
+    return buildFrom(file, {}, fs::path(citylod::test::processScratchDir("hlod_" + name)), leafTexelBudget);
 }
 
 } // namespace citylod::hlodtest

@@ -1,6 +1,6 @@
 #pragma once
 // Shared by test_hlod.cpp (builds, includes CityModel.h) and test_hlod_tiles.cpp (reads the tileset with
-// core's Tileset.h): the two headers both define citylod::VolumeKind, so no file includes both.
+// core's Tileset.h).
 
 #include <filesystem>
 #include <string>

@@ -62,10 +62,10 @@ struct S2Volume {
     double minimumHeight = 0.0, maximumHeight = 0.0;
 };
 
-enum class VolumeKind : std::uint8_t { Box, Sphere, Region, S2 };
+enum class BoundingVolumeKind : std::uint8_t { Box, Sphere, Region, S2 };
 
 struct BoundingVolume {
-    VolumeKind kind = VolumeKind::Box;
+    BoundingVolumeKind kind = BoundingVolumeKind::Box;
     OrientedBox box;    // kind == Box
     Sphere sphere;      // kind == Sphere (local frame)
     GeoRegion region;   // kind == Region
