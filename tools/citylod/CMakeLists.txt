@@ -1,6 +1,7 @@
 add_executable(citylod
   main.cpp
   SceneSource.cpp
+  OpenPlatform.cpp
   cmd_render.cpp
   cmd_path.cpp
   TilesetOptions.cpp

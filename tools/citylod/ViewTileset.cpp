@@ -3,6 +3,7 @@
 // decoding runs on workers (TilesetView), so the window stays responsive while tiles stream.
 
 #include "ViewTileset.h"
+#include "OpenPlatform.h"
 
 #include "citylod/engine/CameraPath.h"
 #include "citylod/engine/Platform.h"
@@ -88,16 +89,9 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
     if (!viewOptions) return viewOptions.error();
     auto tree = readTilesetArgument(o.tileset);  // bad input is reported before a window opens
     if (!tree) return tree.error();
-    PlatformOptions po;
-    po.width = o.width;
-    po.height = o.height;
-    po.vsync = !o.noVsync;
-    po.title = "citylod - " + o.tileset;
-    po.debugContext = spdlog::get_level() <= spdlog::level::debug;
-    auto platform = createGlfwWindowPlatform(po);
+    auto platform = openWindow(o.width, o.height, !o.noVsync, "citylod - " + o.tileset);
     if (!platform) return platform.error();
     auto& p = **platform;
-    spdlog::info("{}: {} ({})", p.name(), p.glInfo().renderer, p.glInfo().version);
     auto renderer = Renderer::create();
     if (!renderer) return renderer.error();
     auto opened = TilesetView::open(std::move(*tree), *renderer, *viewOptions);

@@ -4,6 +4,7 @@
 // through the same TilesetView the viewer uses.
 
 #include "Commands.h"
+#include "OpenPlatform.h"
 #include "SceneSource.h"
 
 #include "TilesetOptions.h"
@@ -90,15 +91,9 @@ Result<void> runTileset(const RenderOptions& o) {
         if (!read) return read.error();
         cameraPath = std::move(*read);
     }
-    PlatformOptions po;
-    po.width = o.width;
-    po.height = o.height;
-    po.samples = o.msaa;
-    po.debugContext = spdlog::get_level() <= spdlog::level::debug;
-    auto platform = createEglHeadlessPlatform(po);
+    auto platform = openHeadless(o.width, o.height, o.msaa);
     if (!platform) return platform.error();
     auto& p = **platform;
-    spdlog::info("{}: {} ({})", p.name(), p.glInfo().renderer, p.glInfo().version);
     auto renderer = Renderer::create();
     if (!renderer) return renderer.error();
     auto view = TilesetView::open(std::move(*tree), *renderer, *viewOptions);
@@ -188,15 +183,9 @@ Result<void> run(const RenderOptions& o) {
     if (!scene) return scene.error();
     if (scene->primitives.empty()) return makeError(ErrorCode::InvalidInput, o.model + ": contains no triangles to draw");
 
-    PlatformOptions po;
-    po.width = o.width;
-    po.height = o.height;
-    po.samples = o.msaa;
-    po.debugContext = spdlog::get_level() <= spdlog::level::debug;
-    auto platform = createEglHeadlessPlatform(po);
+    auto platform = openHeadless(o.width, o.height, o.msaa);
     if (!platform) return platform.error();
     auto& p = **platform;
-    spdlog::info("{}: {} ({})", p.name(), p.glInfo().renderer, p.glInfo().version);
 
     const double aspect = double(o.width) / o.height;
     Camera camera = frameBox(scene->bounds, aspect, o.fov);

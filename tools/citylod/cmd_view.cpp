@@ -2,6 +2,7 @@
 // scroll to zoom, F to reframe, P to save a screenshot, Esc to quit).
 
 #include "Commands.h"
+#include "OpenPlatform.h"
 #include "SceneSource.h"
 #include "ViewTileset.h"
 
@@ -49,16 +50,9 @@ Result<void> run(const ViewOptions& o) {
         return viewTileset({o.model, o.width, o.height, o.noVsync, o.screenshot, o.frames, o.record, o.tiles});
     auto scene = loadSceneArgument(o.model);
     if (!scene) return scene.error();
-    PlatformOptions po;
-    po.width = o.width;
-    po.height = o.height;
-    po.vsync = !o.noVsync;
-    po.title = "citylod - " + o.model;
-    po.debugContext = spdlog::get_level() <= spdlog::level::debug;
-    auto platform = createGlfwWindowPlatform(po);
+    auto platform = openWindow(o.width, o.height, !o.noVsync, "citylod - " + o.model);
     if (!platform) return platform.error();
     auto& p = **platform;
-    spdlog::info("{}: {} ({})", p.name(), p.glInfo().renderer, p.glInfo().version);
     auto renderer = Renderer::create();
     if (!renderer) return renderer.error();
     GpuModel model = renderer->upload(*scene);

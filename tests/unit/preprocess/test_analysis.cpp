@@ -1,5 +1,6 @@
 // Building analysis on tiny hand-made buildings whose footprint, volume and roof colour are known.
 
+#include "HandMadeBuildings.h"
 #include "ImageCompare.h"
 #include "citylod/preprocess/BuildingFacts.h"
 
@@ -8,26 +9,10 @@
 #include <filesystem>
 
 using namespace citylod;
+using citylod::test::addBox;
+using citylod::test::quad;
 
 namespace {
-
-Surface quad(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d, SemanticClass sem) {
-    Surface s;
-    s.rings = {{a, b, c, d}};
-    s.triangles = {{0, 1, 2}, {0, 2, 3}};
-    s.semantic = sem;
-    return s;
-}
-
-// Closed axis-aligned box, faces counter-clockwise seen from outside.
-void addBox(Building& b, double x0, double y0, double x1, double y1, double z0, double z1) {
-    b.surfaces.push_back(quad({x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}, SemanticClass::Ground));
-    b.surfaces.push_back(quad({x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, SemanticClass::Roof));
-    b.surfaces.push_back(quad({x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, SemanticClass::Wall));
-}
 
 CityModel modelWith(Building b) {
     CityModel m;

@@ -1,5 +1,6 @@
 // The whole clustering pipeline (clusterCity) on a hand-made district with a known answer, and on real data.
 
+#include "HandMadeBuildings.h"
 #include "ImageCompare.h"
 #include "citylod/preprocess/Clustering.h"
 #include "citylod/preprocess/Readers.h"
@@ -13,24 +14,10 @@ using namespace citylod;
 
 namespace {
 
-Surface quad(glm::dvec3 a, glm::dvec3 b, glm::dvec3 c, glm::dvec3 d, SemanticClass sem) {
-    Surface s;
-    s.rings = {{a, b, c, d}};
-    s.triangles = {{0, 1, 2}, {0, 2, 3}};
-    s.semantic = sem;
-    return s;
-}
-
 Building box(const std::string& id, double x0, double y0, double x1, double y1, double z1) {
     Building b;
     b.id = id;
-    const double z0 = 0.0;
-    b.surfaces.push_back(quad({x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}, SemanticClass::Ground));
-    b.surfaces.push_back(quad({x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}, SemanticClass::Roof));
-    b.surfaces.push_back(quad({x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, SemanticClass::Wall));
-    b.surfaces.push_back(quad({x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, SemanticClass::Wall));
+    test::addBox(b, x0, y0, x1, y1, 0.0, z1);
     return b;
 }
 
