@@ -61,8 +61,7 @@ struct Transform {
 // The appearance tables of a document (or a CityJSONSeq header plus the current feature), mapped into
 // the CityModel being built.
 struct Appearance {
-    int materialBase = 0;   // model.materials index of appearance.materials[0]
-    int materialCount = 0;
+    std::vector<int> materials;         // appearance.materials[i] -> model.materials index
     std::vector<int> textures;          // appearance.textures[i] -> model.textures index
     std::vector<glm::dvec2> uvs;        // appearance["vertices-texture"]
 };

@@ -136,8 +136,10 @@ Result<void> parseAppearance(const object& root, const std::string& file, const 
     object appearance;
     if (e.get_object().get(appearance) != simdjson::SUCCESS) return invalidAt(file, path, "is not an object");
 
-    out.materialBase = int(model.materials.size());
-    out.materialCount = 0;
+    // Identical materials and textures already in the model are reused, so CityJSONSeq features that
+    // each repeat the same appearance do not grow the model feature by feature.
+    out.materials.clear();
+    out.textures.clear();
     array materials;
     if (appearance["materials"].get_array().get(materials) == simdjson::SUCCESS) {
         path.push(std::string_view("materials"));
@@ -158,8 +160,18 @@ Result<void> parseAppearance(const object& root, const std::string& file, const 
             double transparency = 0.0;
             if (m["transparency"].get_double().get(transparency) == simdjson::SUCCESS && std::isfinite(transparency))
                 material.transparency = float(std::clamp(transparency, 0.0, 1.0));
-            model.materials.push_back(std::move(material));
-            ++out.materialCount;
+            int index = -1;
+            for (std::size_t k = 0; k < model.materials.size() && index < 0; ++k) {
+                const Material& known = model.materials[k];
+                if (known.name == material.name && known.diffuse == material.diffuse &&
+                    known.transparency == material.transparency)
+                    index = int(k);
+            }
+            if (index < 0) {
+                index = int(model.materials.size());
+                model.materials.push_back(std::move(material));
+            }
+            out.materials.push_back(index);
             path.pop();
         }
         path.pop();
@@ -175,6 +187,11 @@ Result<void> parseAppearance(const object& root, const std::string& file, const 
             if (t["image"].get_string().get(imageView) != simdjson::SUCCESS)
                 return invalidAt(file, path, "texture has no \"image\" string");
             std::string image(imageView);
+            if (const int known = model.textures.findFile(image); known >= 0) {
+                out.textures.push_back(known);  // seen before: same file, already warned about
+                path.pop();
+                continue;
+            }
             TextureEntry entry;
             entry.name = image;
             std::string relative = image;

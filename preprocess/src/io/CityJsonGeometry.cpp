@@ -200,13 +200,13 @@ struct GeometryParser {
                 auto v = valueAt(*themes.materialValues[t], address, keys);
                 if (!v) return v.error();
                 if (*v) {
-                    auto i = leafIndex(**v, std::size_t(appearance.materialCount), "material index", keys,
+                    auto i = leafIndex(**v, appearance.materials.size(), "material index", keys,
                                        address, {});
                     if (!i) return i.error();
                     m = int(*i);
                 }
             }
-            if (t == 0 && m >= 0) s.material = appearance.materialBase + m;
+            if (t == 0 && m >= 0) s.material = appearance.materials[std::size_t(m)];
         }
         // Boundaries and textures, ring by ring.
         auto rings = arrayAt(e, "surface");
@@ -312,7 +312,7 @@ struct GeometryParser {
                 const bool hasValue = body["value"].get(value) == simdjson::SUCCESS && !value.is_null();
                 if (hasValue) {
                     PathScope at(path, "value");
-                    auto i = index(value, std::size_t(appearance.materialCount), "material index");
+                    auto i = index(value, appearance.materials.size(), "material index");
                     if (!i) return i.error();
                     constant = int(*i);
                 }

@@ -9,8 +9,14 @@ struct TexturePool::Cache {
 
 int TexturePool::add(TextureEntry entry) {
     if (!cache_) cache_ = std::make_shared<Cache>();
+    if (!entry.encoded) byName_.emplace(entry.name, int(entries_.size()));
     entries_.push_back(std::move(entry));
     return int(entries_.size()) - 1;
+}
+
+int TexturePool::findFile(const std::string& name) const {
+    const auto it = byName_.find(name);
+    return it == byName_.end() ? -1 : it->second;
 }
 
 const Image& TexturePool::image(int index) const {

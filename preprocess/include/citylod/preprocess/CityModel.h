@@ -92,6 +92,9 @@ struct TextureEntry {
 class TexturePool {
 public:
     int add(TextureEntry entry);
+    // Index of the file texture added under this source name (TextureEntry::name), or -1. Embedded images
+    // are never found: each is its own.
+    int findFile(const std::string& name) const;
     std::size_t size() const { return entries_.size(); }
     const TextureEntry& entry(int index) const { return entries_.at(std::size_t(index)); }
     // Decodes the image (cached, thread-safe); an empty Image when missing or undecodable (warned once by
@@ -103,6 +106,7 @@ private:
     // Decoded images, shared by copies of the pool and guarded for use from worker threads.
     struct Cache;
     std::vector<TextureEntry> entries_;
+    std::map<std::string, int> byName_;  // file textures by source name
     std::shared_ptr<Cache> cache_;
 };
 
