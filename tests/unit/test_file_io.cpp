@@ -39,3 +39,17 @@ TEST(FileIo, ReadingADirectoryIsInvalidInput) {
     ASSERT_FALSE(r.ok());
     EXPECT_EQ(r.error().code, ErrorCode::InvalidInput);
 }
+
+TEST(FileIo, StaleTemporariesOfAKilledWriteAreRemovedFinishedFilesKept) {
+    // A write killed between fopen and rename leaves ".<name>.tmp<pid>_<n>"; resuming removes exactly those.
+    const fs::path dir = fs::path(test::testOutputDir()) / "stale-temporaries";
+    fs::remove_all(dir);
+    ASSERT_TRUE(writeFileAtomic(dir / "done.glb", std::string_view("finished")).ok());
+    ASSERT_TRUE(writeFileAtomic(dir / ".207.glb.tmp3189_3590663780", std::string_view("half")).ok());
+    ASSERT_TRUE(writeFileAtomic(dir / ".hidden-but-mine.txt", std::string_view("keep")).ok());
+    EXPECT_EQ(removeStaleTemporaries(dir), 1u);
+    EXPECT_TRUE(fs::exists(dir / "done.glb"));
+    EXPECT_TRUE(fs::exists(dir / ".hidden-but-mine.txt"));
+    EXPECT_FALSE(fs::exists(dir / ".207.glb.tmp3189_3590663780"));
+    EXPECT_EQ(removeStaleTemporaries(dir / "missing-folder"), 0u);
+}

@@ -58,6 +58,24 @@ Result<void> writeFileAtomic(const fs::path& path, std::span<const std::uint8_t>
     return {};
 }
 
+std::size_t removeStaleTemporaries(const fs::path& folder) {
+    std::size_t removed = 0;
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        const auto tmp = name.rfind(".tmp");
+        if (name.size() < 6 || name[0] != '.' || tmp == std::string::npos || tmp == 0) continue;
+        // ".tmp<pid>_<random>": digits, one underscore, digits.
+        const std::string tail = name.substr(tmp + 4);
+        const auto us = tail.find('_');
+        auto digits = [](const std::string& t) { return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos; };
+        if (us == std::string::npos || !digits(tail.substr(0, us)) || !digits(tail.substr(us + 1))) continue;
+        std::error_code rm;
+        if (it->is_regular_file(rm) && fs::remove(it->path(), rm)) ++removed;
+    }
+    return removed;
+}
+
 Result<void> writeFileAtomic(const fs::path& path, std::string_view text) {
     return writeFileAtomic(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 }

@@ -130,6 +130,9 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
     std::error_code ec;
     std::filesystem::create_directories(o.out / "tiles", ec);
     if (ec) return makeError(ErrorCode::Io, (o.out / "tiles").string() + ": cannot create: " + ec.message());
+    // A killed build leaves half-written temporaries next to the finished files; they are never valid.
+    if (const std::size_t stale = removeStaleTemporaries(o.out) + removeStaleTemporaries(o.out / "tiles"))
+        spdlog::info("build: removed {} unfinished temporary files of an interrupted build", stale);
     const auto manifestPath = o.out / "build-manifest.json";
     std::map<int, ManifestEntry> manifest;
     if (o.resume) manifest = loadManifest(manifestPath, o.fingerprint);

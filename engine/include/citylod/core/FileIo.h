@@ -16,4 +16,9 @@ Result<std::vector<std::uint8_t>> readFileBytes(const std::filesystem::path& pat
 Result<void> writeFileAtomic(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 Result<void> writeFileAtomic(const std::filesystem::path& path, std::string_view text);
 
+// Removes the temporary files writeFileAtomic leaves behind when a process is killed mid-write
+// (".<name>.tmp<pid>_<n>" in `folder`, not recursive). Returns how many were removed. Call it before
+// resuming work in a folder; finished files are never touched.
+std::size_t removeStaleTemporaries(const std::filesystem::path& folder);
+
 } // namespace citylod
