@@ -15,7 +15,9 @@ function(citylod_target target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(CITYLOD_SANITIZE)
-    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
+    # -fno-sanitize=vptr: CGAL's Arrangement_2 iterators downcast face/halfedge base objects to the
+    # extended types by static_cast, which UBSan's vptr check reports inside CGAL headers on every use.
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                                             -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()

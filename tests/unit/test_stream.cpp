@@ -229,10 +229,16 @@ TEST(TileStreamer, UploadsRespectTheTimeBudget) {
         EXPECT_LE(s.stats().uploadedThisFrame, 1u);
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+    // Keep asking for what is not resident yet: a request set without them would cancel the queued ones
+    // (on a slow run, e.g. under ASan, not all eight are decoded when the first upload happens).
     int frames = 1;
     while (!s.idle() && frames < 10000) {
-        s.request({}, {});
+        std::vector<LoadRequest> still;
+        for (const LoadRequest& r : loads)
+            if (s.residency()[r.node] == TileState::Unloaded) still.push_back(r);
+        s.request(still, {});
         s.beginFrame();
+        if (!still.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
         EXPECT_LE(s.stats().uploadedThisFrame, 1u);
         ++frames;
     }
