@@ -4,6 +4,7 @@
 // neighbours close the gap instead of leaving a crack (see Conflate.h).
 
 #include "citylod/preprocess/Conflate.h"
+#include "PositionHash.h"
 
 #include <algorithm>
 #include <numeric>
@@ -12,13 +13,7 @@
 namespace citylod {
 
 namespace {
-struct PosHash {
-    std::size_t operator()(const glm::dvec3& p) const {
-        std::size_t h = std::hash<double>()(p.x);
-        h = h * 1000003u ^ std::hash<double>()(p.y);
-        return h * 1000003u ^ std::hash<double>()(p.z);
-    }
-};
+using PosHash = hlod::PositionHash;
 
 double triangleArea(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
     return 0.5 * glm::length(glm::cross(b - a, c - a));

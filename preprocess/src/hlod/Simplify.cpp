@@ -3,6 +3,7 @@
 // (see Simplify.h), and meshoptimizer's vertex cache / fetch ordering.
 
 #include "citylod/preprocess/Simplify.h"
+#include "PositionHash.h"
 
 #include <meshoptimizer.h>
 
@@ -13,13 +14,7 @@
 namespace citylod {
 
 namespace {
-struct PosHash {
-    std::size_t operator()(const glm::dvec3& p) const {
-        std::size_t h = std::hash<double>()(p.x);
-        h = h * 1000003u ^ std::hash<double>()(p.y);
-        return h * 1000003u ^ std::hash<double>()(p.z);
-    }
-};
+using PosHash = hlod::PositionHash;
 
 // One vertex with every attribute, without padding, so byte-wise comparison (meshopt) means equality.
 struct Packed {
