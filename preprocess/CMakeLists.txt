@@ -11,4 +11,4 @@ target_include_directories(citylod_preprocess
 target_link_libraries(citylod_preprocess
   PUBLIC citylod::core
   PRIVATE nlohmann_json::nlohmann_json simdjson::simdjson pugixml::pugixml PROJ::proj TBB::tbb
-          meshoptimizer::meshoptimizer CGAL::CGAL PkgConfig::STB PkgConfig::CLIPPER Threads::Threads)
+          meshoptimizer::meshoptimizer JPEG::JPEG CGAL::CGAL PkgConfig::STB PkgConfig::CLIPPER Threads::Threads)

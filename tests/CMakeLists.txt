@@ -28,9 +28,13 @@ citylod_test_suite(citylod_unit_tests LABEL unit
   SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
           unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp
-          unit/test_camera_path.cpp unit/test_stream.cpp
-  LIBS citylod::engine)
+          unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_geodesy.cpp
+          unit/test_bench.cpp
+  LIBS citylod::engine citylod::bench nlohmann_json::nlohmann_json)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
+if(CITYLOD_DRACO)  # engine/CMakeLists.txt: core decodes Draco (tests check it does), else refuses it by name
+  target_compile_definitions(citylod_unit_tests PRIVATE CITYLOD_HAVE_DRACO)
+endif()
 
 # Preprocess unit tests: one file per room under tests/unit/preprocess/ (globbed, so rooms never collide).
 file(GLOB CITYLOD_PREPROCESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/preprocess/*.cpp)
@@ -44,10 +48,34 @@ citylod_test_suite(citylod_gl_tests LABEL gl
   LIBS citylod::engine PkgConfig::EPOXY)
 target_include_directories(citylod_gl_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 
+# Cross-sections (room sections): GPU caps and CPU profiles, compared in one view.
+citylod_test_suite(citylod_section_tests LABEL gl
+  SOURCES section/test_section_caps.cpp section/test_section_iou.cpp
+  LIBS citylod::engine citylod::preprocess PkgConfig::EPOXY)
+target_include_directories(citylod_section_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_CURRENT_SOURCE_DIR}/gl
+                                                         ${CMAKE_CURRENT_SOURCE_DIR}/section)
+
 if(TARGET citylod)
   citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp
-          e2e/test_cli_cluster.cpp e2e/test_cli_build.cpp)
+          e2e/test_cli_cluster.cpp e2e/test_cli_build.cpp e2e/test_cli_section.cpp e2e/test_cli_bench.cpp
+          e2e/test_cli_generalize.cpp)
   add_dependencies(citylod_e2e_tests citylod)
+  target_link_libraries(citylod_e2e_tests PRIVATE nlohmann_json::nlohmann_json)  # test_cli_bench reads report.json
+
+  # Interoperability (issue #10): georeferenced builds, foreign 3D Tiles in our runtime. Links preprocess for
+  # PROJ, so the tests can compute what the CLI should have written.
+  citylod_test_suite(citylod_interop_tests LABEL e2e SOURCES e2e/test_cli_interop.cpp
+          LIBS citylod::preprocess meshoptimizer::meshoptimizer)
+  add_dependencies(citylod_interop_tests citylod)
+  if(CITYLOD_DRACO)  # the test encodes a Draco mesh (see engine/CMakeLists.txt)
+    find_package(draco REQUIRED)
+    target_link_libraries(citylod_interop_tests PRIVATE draco::draco_static)
+    target_compile_definitions(citylod_interop_tests PRIVATE CITYLOD_HAVE_DRACO)
+  endif()
+  # CesiumJS in headless Chromium (label browser: a minute of software WebGL; not rerun in the sanitizer pass).
+  citylod_test_suite(citylod_cesium_tests LABEL browser SOURCES e2e/test_cesium.cpp LIBS citylod::preprocess)
+  target_compile_definitions(citylod_cesium_tests PRIVATE CITYLOD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(citylod_cesium_tests citylod)
 endif()
 
 # Google Benchmark programs: tests/bench/*.cpp, one executable (not run by ctest; speed is measured, not

@@ -104,10 +104,20 @@ TEST(CliBuild, InterruptedBuildResumesToTheSameTileset) {
     const fs::path& clean = cleanBuild();
     const fs::path out = workDir() / "interrupted";
     fs::remove_all(out);
-    ProcessOptions killSoon;
-    killSoon.timeoutSeconds = 3;
-    auto first = runProcess(buildArgs(out, false), killSoon);
-    ASSERT_TRUE(first.timedOut) << "the build finished within 3 s, so the interruption was not exercised";
+    // Killed once a third of the clean build's tiles exist: mid-way whatever the machine's speed.
+    std::size_t cleanTiles = 0;
+    for (const auto& e : fs::directory_iterator(clean / "tiles")) cleanTiles += e.path().extension() == ".glb";
+    ASSERT_GT(cleanTiles, 30u);
+    ProcessOptions killMidway;
+    killMidway.killWhen = [&] {
+        std::size_t n = 0;
+        std::error_code ec;
+        for (fs::directory_iterator it(out / "tiles", ec), end; !ec && it != end; it.increment(ec))
+            n += it->path().extension() == ".glb";
+        return n >= cleanTiles / 3;
+    };
+    auto first = runProcess(buildArgs(out, false), killMidway);
+    ASSERT_TRUE(first.killedByCondition) << "the build finished before a third of its tiles existed?\n" << first.err;
     ASSERT_FALSE(fs::exists(out / "tileset.json"));
     auto second = runProcess(buildArgs(out, true));
     ASSERT_EQ(second.exitCode, 0) << second.err;

@@ -82,7 +82,13 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const ProcessOpti
             r.timedOut = true;
             break;
         }
-        if (poll(fds, 2, int(std::min<long long>(left.count(), 1000))) < 0 && errno != EINTR) break;
+        if (options.killWhen && options.killWhen()) {
+            kill(pid, SIGKILL);
+            r.killedByCondition = true;
+            break;
+        }
+        const long long wait = options.killWhen ? 50 : 1000;
+        if (poll(fds, 2, int(std::min<long long>(left.count(), wait))) < 0 && errno != EINTR) break;
         for (int i = 0; i < 2; ++i) {
             if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
             const ssize_t n = read(fds[i].fd, buf, sizeof buf);

@@ -101,6 +101,19 @@ TEST(GltfReader, UndecodableImageDegradesToFlatColourWithWarning) {
     for (const auto& m : s->materials) EXPECT_EQ(m.texture, -1);
 }
 
+#ifdef CITYLOD_HAVE_DRACO
+TEST(GltfReader, DracoIsDecodedWithLibdraco) {
+    // Khronos' CesiumMilkTruck, Draco-compressed (cesium-native's test data). Its accessors declare the
+    // decoded sizes: the body's three primitives have 5232 + 168 + 864 indices, the wheel mesh 2304 and
+    // is instanced twice, so 3624 triangles; the body's POSITION min/max span 4.87 m along glTF x.
+    CITYLOD_REQUIRE_SHARED_FILE(dir, kReader);
+    auto r = readGltfScene(dir + "DracoCompressed/CesiumMilkTruck.gltf");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->triangleCount(), 3624u);
+    const glm::dvec3 size = r->bounds.max - r->bounds.min;
+    EXPECT_NEAR(std::max(size.x, size.y), 4.87, 0.05);  // the root node turns the truck about the vertical
+}
+#else
 TEST(GltfReader, DracoIsReportedUnsupported) {
     CITYLOD_REQUIRE_SHARED_FILE(dir, kReader);
     auto r = readGltfScene(dir + "DracoCompressed/CesiumMilkTruck.gltf");
@@ -108,6 +121,7 @@ TEST(GltfReader, DracoIsReportedUnsupported) {
     EXPECT_EQ(r.error().code, ErrorCode::Unsupported);
     EXPECT_NE(r.error().message.find("KHR_draco_mesh_compression"), std::string::npos);
 }
+#endif
 
 TEST(GltfReader, MissingFileIsNotFound) {
     auto r = readGltfScene("/nonexistent/model.glb");

@@ -11,7 +11,13 @@ add_executable(citylod
   cmd_generate.cpp
   cmd_cluster.cpp
   cmd_build.cpp
+  cmd_section.cpp
+  SectionControls.cpp
+  cmd_bench.cpp
+  cmd_bench_build.cpp
+  bench/BenchRunner.cpp
+  bench/Calibrate.cpp
 )
 citylod_target(citylod)
-target_link_libraries(citylod PRIVATE citylod::engine citylod::preprocess CLI11::CLI11 PkgConfig::EPOXY PkgConfig::IMGUI glfw
+target_link_libraries(citylod PRIVATE citylod::engine citylod::bench citylod::preprocess CLI11::CLI11 PkgConfig::EPOXY PkgConfig::IMGUI glfw
                                       nlohmann_json::nlohmann_json)

@@ -24,6 +24,9 @@ Command registerInspect(CLI::App& app);
 Command registerGenerate(CLI::App& app);
 Command registerCluster(CLI::App& app);
 Command registerBuild(CLI::App& app);
+Command registerSection(CLI::App& app);   // cmd_section.cpp
+Command registerBench(CLI::App& app);       // cmd_bench.cpp
+Command registerBenchBuild(CLI::App& app);  // cmd_bench_build.cpp
 // Tileset summary (cmd_build.cpp): nodes, triangles, bytes and error range per level.
 Result<void> inspectTileset(const std::string& path, bool json);
 

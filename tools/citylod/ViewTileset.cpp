@@ -4,6 +4,7 @@
 
 #include "ViewTileset.h"
 #include "OpenPlatform.h"
+#include "SectionControls.h"
 
 #include "citylod/engine/CameraPath.h"
 #include "citylod/engine/Platform.h"
@@ -117,6 +118,8 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
     };
     reframe();
 
+    SectionControls section;
+    section.init(bounds);
     bool dragging = false, panning = false, screenshotRequested = false, escape = false;
     bool recording = !o.record.empty();
     double lastX = 0, lastY = 0;
@@ -166,6 +169,7 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
                 else rig.toFly();
             }
             if (e.key == GLFW_KEY_R) recording = !recording;
+            section.key(e.key);
             break;
         default: break;
         }
@@ -213,6 +217,7 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         if (extent.width == 0 || extent.height == 0) continue;
 
         settings.wireframe = wireframeOverlay;
+        settings.section = section.state();
         const TilesetFrameStats& st = view.frame(p.drawFramebuffer(), extent, cam, settings);
         frameTimes[frameTimeAt++ % frameTimes.size()] = float(dt * 1000.0);
 
@@ -252,6 +257,10 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
                 const glm::vec3 c = levelColor(l);
                 ImGui::TextColored(ImVec4(c.x, c.y, c.z, 1.0f), "  level %d: %u nodes", l, st.nodesPerLevel[std::size_t(l)]);
             }
+        section.panel();
+        if (settings.section.active())
+            ImGui::Text("section: %zu planes, %zu caps, %zu open features uncapped", settings.section.planes.size(),
+                        st.render.sectionCaps, st.render.sectionOpenFeatures);
         ImGui::Text("resident %.1f MiB in %u tiles", double(st.residentBytes) / 1048576.0, st.residentTiles);
         ImGui::Text("loads in flight %u, queued %u, wanted %u, failed %llu", st.loadsInFlight, st.queued,
                     st.loadCandidates, static_cast<unsigned long long>(st.failedTiles));

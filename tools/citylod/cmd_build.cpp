@@ -4,8 +4,13 @@
 #include "Commands.h"
 
 #include "citylod/core/FileIo.h"
+#include "citylod/core/Geodesy.h"
+#include "citylod/core/Tileset.h"
 #include "citylod/preprocess/Build.h"
+#include "citylod/preprocess/CloseVolumes.h"
 #include "citylod/preprocess/Clustering.h"
+#include "citylod/preprocess/Generalize.h"
+#include "citylod/preprocess/Georeference.h"
 #include "citylod/preprocess/Readers.h"
 #include "citylod/preprocess/RoadNetwork.h"
 
@@ -17,6 +22,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 
 namespace citylod::cli {
 
@@ -38,6 +44,8 @@ struct BuildCliOptions {
     std::size_t leafTexels = 512 * 512;
     int jpegQuality = 85;
     int maxChildren = 16;
+    std::string frame = "auto";
+    std::string operators;  // level policy, e.g. "level2=morphology,level3=hull" (Generalize.h)
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -55,7 +63,7 @@ std::string fingerprintOf(const BuildCliOptions& o) {
     f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
          ";budget=" + std::to_string(o.budgetRatio) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
          ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) + ";leaf=" + std::to_string(o.leafTexels) +
-         ";children=" + std::to_string(o.maxChildren);
+         ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators;
     return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
 }
 
@@ -82,8 +90,25 @@ Result<void> run(const BuildCliOptions& o) {
         model->roads.insert(model->roads.end(), roads->roads.begin(), roads->roads.end());
     }
     const double tRead = secondsSince(start);
+    // Georeference before the long work, so a missing CRS with --frame ecef fails at once.
+    auto geo = georeference(*model, *tilesetFrameFromName(o.frame));
+    if (!geo) return makeError(geo.error().code, o.cities[0] + ": " + geo.error().message);
+    if (geo->geocentric)
+        spdlog::info("georeferenced (EPSG:{} -> ECEF with PROJ): origin lon {:.8f}, lat {:.8f}, height {:.2f} m; grid "
+                     "convergence {:.4f} deg, scale {:.7f}",
+                     *model->epsg, geo->longitude, geo->latitude, geo->height, geo->convergenceDegrees, geo->scaleFactor);
+    else
+        spdlog::info("{}", geo->note);
     spdlog::info("read {} buildings, {} roads, {} triangles in {:.2f} s", model->buildings.size(), model->roads.size(),
                  model->triangleCount(), tRead);
+    // Stencil caps and profiles need closed volumes: fill door/window openings and glue T-junctions now, so
+    // every level of the tileset starts from closed solids (CloseVolumes.h, seed 004 §3.3).
+    const auto closeStart = std::chrono::steady_clock::now();
+    const CloseReport closed = closeOpenVolumes(*model);
+    spdlog::info("closed volumes: {} of {} features were open, {} now closed ({} closure surfaces, {} virtual edges, "
+                 "{} contours left open) in {:.2f} s",
+                 closed.featuresOpen, closed.featuresChecked, closed.featuresClosed, closed.virtualSurfaces,
+                 closed.virtualEdges, closed.openContours, secondsSince(closeStart));
 
     const auto clusterStart = std::chrono::steady_clock::now();
     ClusterOptions co;
@@ -100,6 +125,13 @@ Result<void> run(const BuildCliOptions& o) {
     bo.hlod.crackFreeConflation = o.conflation == "collapse";
     bo.hlod.budgetRatio = o.budgetRatio;
     bo.hlod.maxSimplifyError = o.maxError;
+    if (!o.operators.empty()) {
+        GeneralizeContext context;
+        context.clustering = &*clustering;
+        auto ops = parseOperatorPolicy(o.operators, bo.hlod, context);
+        if (!ops) return ops.error();
+        bo.hlod.operators = std::move(*ops);
+    }
     bo.tau = o.tau;
     bo.texelFactor = o.texelFactor;
     bo.atlas.maxSide = o.maxAtlas;
@@ -107,6 +139,7 @@ Result<void> run(const BuildCliOptions& o) {
     bo.jpegQuality = o.jpegQuality;
     bo.resume = o.resume;
     bo.fingerprint = fingerprintOf(o);
+    bo.frame = *tilesetFrameFromName(o.frame);
     const auto buildStart = std::chrono::steady_clock::now();
     auto report = buildTileset(*model, clustering->tree, bo);
     if (!report) return report.error();
@@ -114,10 +147,12 @@ Result<void> run(const BuildCliOptions& o) {
 
     std::printf("%zu buildings -> %zu nodes (%zu written, %zu resumed) -> %s\n", model->buildings.size(),
                 clustering->tree.nodes.size(), report->nodesWritten, report->nodesResumed, report->tileset.string().c_str());
-    std::printf("%-6s %8s %10s %12s %10s %12s %s\n", "level", "nodes", "triangles", "bytes", "max atlas", "texels", "error (m)");
+    std::printf("%-6s %8s %10s %12s %10s %12s %-16s %s\n", "level", "nodes", "triangles", "bytes", "max atlas", "texels",
+                "error (m)", "k-d halves (tris)");
     for (const auto& l : report->levels)
-        std::printf("%-6d %8zu %10zu %12zu %10d %12zu %.3f .. %.3f\n", l.level, l.nodes, l.triangles, l.bytes, l.largestAtlasSide,
-                    l.atlasTexels, l.minError, l.maxError);
+        std::printf("%-6d %8zu %10zu %12zu %10d %12zu %6.3f .. %-6.3f %zu (%zu)\n", l.level, l.nodes, l.triangles, l.bytes,
+                    l.largestAtlasSide, l.atlasTexels, l.minError, l.maxError, l.kdHalves, l.kdTriangles);
+    std::printf("(triangles: what each level's cut draws; k-d halves split large fan-outs below a node of the same level)\n");
     std::printf("conflation boundary edges on level-1 input: %zu; after collapse (default): %zu; after remove (paper): %zu\n",
                 report->boundaryEdgesInput, report->boundaryEdgesCollapse, report->boundaryEdgesRemove);
     if (report->missingTextureWarnings) std::printf("missing textures drawn flat: %zu\n", report->missingTextureWarnings);
@@ -172,10 +207,21 @@ Result<void> inspectTileset(const std::string& path, bool json) {
     };
     if (!j.contains("root")) return makeError(ErrorCode::InvalidInput, p.string() + ": no root tile");
     if (auto r = walk(j["root"], 0, "/root"); !r) return r;
+    // Where the tileset sits on Earth: the ENU frame the runtime uses (root transform origin, or the root
+    // volume's centre for regions and ECEF volumes); none for a local tileset.
+    std::optional<Geodetic> origin;
+    if (auto tree = readTileset(p); tree && placeInLocalFrame(*tree)) {
+        const glm::dmat4 ecefFromWorld = glm::inverse(tree->worldFromTileset);
+        origin = ecefToGeodetic(glm::dvec3(ecefFromWorld[3]));
+    }
+    constexpr double deg = 180.0 / 3.14159265358979323846;
     if (json) {
         nlohmann::json o;
         o["file"] = p.string();
         o["tiles"] = total;
+        if (origin)
+            o["origin"] = {{"longitude", origin->longitude * deg}, {"latitude", origin->latitude * deg}, {"height", origin->height}};
+        o["frame"] = origin ? "ecef" : "local";
         for (const auto& [lv, l] : levels)
             o["levels"].push_back({{"level", lv}, {"nodes", l.nodes}, {"triangles", l.triangles}, {"bytes", l.bytes},
                                    {"minError", l.minE}, {"maxError", l.maxE}});
@@ -183,6 +229,11 @@ Result<void> inspectTileset(const std::string& path, bool json) {
         return {};
     }
     std::printf("%s: %zu tiles\n", p.string().c_str(), total);
+    if (origin)
+        std::printf("origin: lon %.8f, lat %.8f, height %.3f m (WGS84; the tileset is in ECEF)\n", origin->longitude * deg,
+                    origin->latitude * deg, origin->height);
+    else
+        std::printf("frame: local (no georeference: the tileset is not placed on the globe)\n");
     std::printf("%-6s %8s %10s %12s %s\n", "level", "nodes", "triangles", "bytes", "geometric error (m)");
     for (const auto& [lv, l] : levels)
         std::printf("%-6d %8zu %10zu %12zu %.3f .. %.3f\n", lv, l.nodes, l.triangles, l.bytes, l.minE, l.maxE);
@@ -218,7 +269,16 @@ Command registerBuild(CLI::App& app) {
                                                      "UVs are baked, which multiplies texels)")
         ->check(CLI::Range(std::size_t(16), std::size_t(1) << 26))->capture_default_str();
     sub->add_option("--jpeg-quality", o->jpegQuality, "JPEG quality of the atlases")->check(CLI::Range(1, 100))->capture_default_str();
+    sub->add_option("--operator", o->operators, "Generalization operator per level, e.g. level2=morphology,level3=hull: "
+                                                "conflate+qem (the default), morphology[:t] (closing by a cube of t metres, "
+                                                "default 2^(level-1)), voxel[:t] (voxelize, close/open, blur, iso-surface), hull (convex hull "
+                                                "per building), cellblock (road cell extruded "
+                                                "at the mean height, outliers apart)");
     sub->add_option("--max-children", o->maxChildren, "Largest fan-out of the cluster tree")->check(CLI::Range(2, 1024))->capture_default_str();
+    sub->add_option("--frame", o->frame, "Tileset frame: ecef (root transform places the model on the WGS84 globe "
+                                         "with PROJ, as CesiumJS expects), local (no root transform), auto (ecef when "
+                                         "the input names its CRS, else local)")
+        ->check(CLI::IsMember({"auto", "ecef", "local"}))->capture_default_str();
     return [o] { return run(*o); };
 }
 

@@ -11,6 +11,7 @@
 #include "citylod/engine/CameraPath.h"
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Renderer.h"
+#include "citylod/engine/Section.h"
 #include "citylod/engine/Stats.h"
 #include "citylod/engine/TilesetView.h"
 
@@ -45,7 +46,44 @@ struct RenderOptions {
     bool settleEach = false;
     bool noImages = false;
     double settleTimeout = 120.0;
+    // Sections.
+    std::vector<std::string> sections;
+    std::string sectionBox;
+    bool noCaps = false;
+    bool noHatch = false;
 };
+
+// --section plane:nx,ny,nz,d (repeatable) and --section-box minx,miny,minz,maxx,maxy,maxz -> the state.
+Result<SectionState> sectionFromOptions(const RenderOptions& o) {
+    SectionState st;
+    st.caps = !o.noCaps;
+    st.hatching = !o.noHatch;
+    for (const std::string& text : o.sections) {
+        if (text.rfind("box:", 0) == 0) {
+            auto box = parseSectionBox(text);
+            if (!box) return makeError(box.error().code, "--section: " + box.error().message);
+            for (const Plane& p : sectionBoxPlanes(*box))
+                if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section: " + ok.error().message);
+            continue;
+        }
+        auto plane = parseSectionPlane(text);
+        if (!plane) return makeError(plane.error().code, "--section: " + plane.error().message);
+        if (auto ok = addSectionPlane(st, *plane); !ok) return makeError(ok.error().code, "--section: " + ok.error().message);
+    }
+    if (!o.sectionBox.empty()) {
+        auto box = parseSectionBox(o.sectionBox);
+        if (!box) return makeError(box.error().code, "--section-box: " + box.error().message);
+        for (const Plane& p : sectionBoxPlanes(*box))
+            if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section-box: " + ok.error().message);
+    }
+    return st;
+}
+
+void printSection(const SectionState& section, const FrameStats& stats) {
+    if (!section.active()) return;
+    std::printf("section: %zu planes, %zu caps drawn, %zu open features cut without a cap\n", section.planes.size(),
+                stats.sectionCaps, stats.sectionOpenFeatures);
+}
 
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
@@ -83,6 +121,8 @@ void printTilesetFrame(const TilesetFrameStats& s) {
 Result<void> runTileset(const RenderOptions& o) {
     auto viewOptions = o.tiles.toViewOptions();
     if (!viewOptions) return viewOptions.error();
+    auto section = sectionFromOptions(o);
+    if (!section) return section.error();
     auto tree = readTilesetArgument(o.model);  // bad input is reported before any GL setup
     if (!tree) return tree.error();
     std::optional<CameraPath> cameraPath;
@@ -105,6 +145,7 @@ Result<void> runTileset(const RenderOptions& o) {
     settings.textures = !o.noTextures;
     settings.wireframe = o.wireframe;
     settings.fogDensity = float(o.fog);
+    settings.section = *section;
     const double aspect = double(o.width) / o.height;
     Camera base = frameBox(bounds, aspect, o.fov);
 
@@ -135,6 +176,7 @@ Result<void> runTileset(const RenderOptions& o) {
         }
         const TimingSummary ws = summarize(wall);
         printTilesetFrame(v.stats());
+        printSection(settings.section, v.stats().render);
         std::printf("path %s: %d frames over %.1f s of path, frame time: mean %.2f ms, median %.2f ms, p95 %.2f ms,"
                     " max %.2f ms (%.1f FPS median)\n",
                     o.path.c_str(), o.frames, cameraPath->duration(), ws.mean, ws.median, ws.p95, ws.max,
@@ -169,6 +211,7 @@ Result<void> runTileset(const RenderOptions& o) {
     std::printf("%s: %zu tiles, selection complete after %d frames (%.0f ms)\n", o.model.c_str(), v.tree().nodes.size(),
                 settleFrames, settleMs);
     printTilesetFrame(v.stats());
+    printSection(settings.section, v.stats().render);
     std::printf("frame time over %zu frames: mean %.2f ms, median %.2f ms, p95 %.2f ms, min %.2f ms, max %.2f ms"
                 " (%.1f FPS median)\n",
                 ws.count, ws.mean, ws.median, ws.p95, ws.min, ws.max, ws.median > 0 ? 1000.0 / ws.median : 0.0);
@@ -179,6 +222,8 @@ Result<void> runTileset(const RenderOptions& o) {
 Result<void> run(const RenderOptions& o) {
     if (isTilesetArgument(o.model)) return runTileset(o);
     if (!o.path.empty()) return makeError(ErrorCode::InvalidInput, "--path needs a tileset (tileset.json or its folder)");
+    auto section = sectionFromOptions(o);
+    if (!section) return section.error();
     auto scene = loadSceneArgument(o.model);
     if (!scene) return scene.error();
     if (scene->primitives.empty()) return makeError(ErrorCode::InvalidInput, o.model + ": contains no triangles to draw");
@@ -208,12 +253,15 @@ Result<void> run(const RenderOptions& o) {
     settings.textures = !o.noTextures;
     settings.wireframe = o.wireframe;
     settings.fogDensity = float(o.fog);
+    settings.section = *section;
     std::vector<double> wall, gpu;
     FrameStats last;
+    const GpuModel* const drawn[] = {&model};
     for (int f = 0; f < o.frames; ++f) {
         const auto t0 = std::chrono::steady_clock::now();
         renderer->beginFrame(p.drawFramebuffer(), p.framebufferSize(), camera, settings);
         renderer->draw(model);
+        if (auto ok = renderer->drawSectionCaps(drawn); !ok) return ok;
         last = renderer->endFrame();
         p.present();
         glFinish();  // frame time = until the image is complete, as a viewer would see it
@@ -233,6 +281,7 @@ Result<void> run(const RenderOptions& o) {
     std::printf("frame time over %zu frames: mean %.2f ms, median %.2f ms, p95 %.2f ms, min %.2f ms, max %.2f ms"
                 " (%.1f FPS median)\n",
                 ws.count, ws.mean, ws.median, ws.p95, ws.min, ws.max, ws.median > 0 ? 1000.0 / ws.median : 0.0);
+    printSection(settings.section, last);
     if (gs.count) std::printf("GPU time (timer queries, %zu frames): mean %.2f ms, median %.2f ms\n", gs.count, gs.mean, gs.median);
     std::printf("wrote %s\n", o.out.c_str());
     return {};
@@ -265,6 +314,14 @@ Command registerRender(CLI::App& app) {
     sub->add_flag("--no-images", o->noImages, "With --path: measure frame times only, write no images");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
         ->check(CLI::PositiveNumber)->capture_default_str();
+    sub->add_option("--section", o->sections,
+                    "Section plane plane:nx,ny,nz,d (world metres; keeps n.x + d >= 0, cuts the rest away) or "
+                    "box:minx,miny,minz,maxx,maxy,maxz; repeatable, six planes at most. Closed volumes get caps "
+                    "coloured by class (building body, room, furniture) with a hatch in plane space");
+    sub->add_option("--section-box", o->sectionBox,
+                    "Section box minx,miny,minz,maxx,maxy,maxz (world metres): keeps what is inside (six planes)");
+    sub->add_flag("--no-caps", o->noCaps, "With sections: clip only, draw no caps");
+    sub->add_flag("--no-hatch", o->noHatch, "With sections: caps in flat class colours, no hatch lines");
     return [o] { return run(*o); };
 }
 

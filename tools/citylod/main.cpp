@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
     add(cli::registerGenerate);
     add(cli::registerCluster);
     add(cli::registerBuild);
+    add(cli::registerSection);
+    add(cli::registerBench);
+    add(cli::registerBenchBuild);
 
     try {
         app.parse(argc, argv);

@@ -28,7 +28,7 @@ Result<std::vector<std::uint8_t>> readFileBytes(const fs::path& path) {
     return bytes;
 }
 
-Result<void> writeFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes) {
+Result<void> writeFileAtomic(const fs::path& path, std::span<const std::uint8_t> bytes, WriteSync sync) {
     std::error_code ec;
     const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
     fs::create_directories(parent, ec);
@@ -42,7 +42,7 @@ Result<void> writeFileAtomic(const fs::path& path, std::span<const std::uint8_t>
         std::FILE* f = std::fopen(tmp.c_str(), "wb");
         if (!f) return makeError(ErrorCode::Io, tmp.string() + ": cannot create: " + std::strerror(errno));
         const bool okWrite = bytes.empty() || std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-        const bool okFlush = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+        const bool okFlush = std::fflush(f) == 0 && (sync == WriteSync::ProcessCrashSafe || ::fsync(::fileno(f)) == 0);
         const bool okClose = std::fclose(f) == 0;
         if (!okWrite || !okFlush || !okClose) {
             fs::remove(tmp, ec);
@@ -76,8 +76,8 @@ std::size_t removeStaleTemporaries(const fs::path& folder) {
     return removed;
 }
 
-Result<void> writeFileAtomic(const fs::path& path, std::string_view text) {
-    return writeFileAtomic(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+Result<void> writeFileAtomic(const fs::path& path, std::string_view text, WriteSync sync) {
+    return writeFileAtomic(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()), sync);
 }
 
 } // namespace citylod

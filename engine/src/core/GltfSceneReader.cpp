@@ -3,6 +3,9 @@
 
 #include "citylod/core/GltfSceneReader.h"
 
+#include "GltfDraco.h"
+#include "GltfMeshopt.h"
+
 #include "citylod/core/FileIo.h"
 
 #include <nlohmann/json.hpp>
@@ -376,6 +379,32 @@ private:
             if (t->size() / 2 != vertexCount) return reader_.fail(where + ": TEXCOORD_0 count differs from POSITION count");
             uvs = std::move(*t);
         }
+        // citylod's own per-vertex attributes (scalar floats holding small integers): the surface class
+        // and the feature id; cross-section caps colour by the first. Out-of-range values are refused.
+        std::vector<std::uint8_t> semantics;
+        std::vector<std::uint32_t> featureIds;
+        if (auto it = prim.attributes.find("_SEMANTIC"); it != prim.attributes.end()) {
+            auto a = reader_.readAccessor(it->second, 1, where + " _SEMANTIC");
+            if (!a) return a.error();
+            if (a->size() != vertexCount) return reader_.fail(where + ": _SEMANTIC count differs from POSITION count");
+            semantics.resize(vertexCount);
+            for (std::size_t i = 0; i < vertexCount; ++i) {
+                const double c = (*a)[i];
+                if (!(c >= 0.0 && c < 256.0)) return reader_.fail(where + ": _SEMANTIC value out of range");
+                semantics[i] = std::uint8_t(c);
+            }
+        }
+        if (auto it = prim.attributes.find("_FEATURE_ID_0"); it != prim.attributes.end()) {
+            auto a = reader_.readAccessor(it->second, 1, where + " _FEATURE_ID_0");
+            if (!a) return a.error();
+            if (a->size() != vertexCount) return reader_.fail(where + ": _FEATURE_ID_0 count differs from POSITION count");
+            featureIds.resize(vertexCount);
+            for (std::size_t i = 0; i < vertexCount; ++i) {
+                const double f = (*a)[i];
+                if (!(f >= 0.0 && f < 4294967296.0)) return reader_.fail(where + ": _FEATURE_ID_0 value out of range");
+                featureIds[i] = std::uint32_t(f);
+            }
+        }
         std::vector<std::uint32_t> indices;
         if (prim.indices >= 0) {
             auto idx = reader_.readIndices(prim.indices, vertexCount, where + " indices");
@@ -411,6 +440,8 @@ private:
             for (std::size_t i = 0; i < vertexCount; ++i) out.uvs[i] = glm::vec2(float(uvs[2 * i]), float(uvs[2 * i + 1]));
         }
         out.indices = std::move(indices);
+        out.semantics = std::move(semantics);
+        out.featureIds = std::move(featureIds);
         // A mirroring transform flips the winding; keep front faces counter-clockwise.
         if (glm::determinant(glm::dmat3(world)) < 0.0)
             for (std::size_t t = 0; t + 2 < out.indices.size(); t += 3) std::swap(out.indices[t + 1], out.indices[t + 2]);
@@ -437,6 +468,7 @@ private:
 
 // Compressed geometry would make tinygltf fail with a confusing accessor error; look at
 // extensionsRequired first so the user learns what is really missing. `json` is the glTF JSON text.
+// Meshopt (EXT_/KHR_meshopt_compression) is decoded (GltfMeshopt.cpp), Draco only with CITYLOD_DRACO.
 Result<void> checkRequiredExtensions(std::string_view json, const std::string& name) {
     const auto doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return {};  // tinygltf reports the syntax error with context
@@ -445,7 +477,7 @@ Result<void> checkRequiredExtensions(std::string_view json, const std::string& n
     for (const auto& e : *it) {
         if (!e.is_string()) continue;
         const std::string ext = e.get<std::string>();
-        if (ext == "KHR_draco_mesh_compression" || ext == "EXT_meshopt_compression" || ext == "KHR_meshopt_compression")
+        if (ext == "KHR_draco_mesh_compression" && !gltf::dracoAvailable())
             return makeError(ErrorCode::Unsupported,
                              name + ": requires extension " + ext + ", which citylod does not decode");
     }
@@ -455,6 +487,9 @@ Result<void> checkRequiredExtensions(std::string_view json, const std::string& n
 Result<Scene> parseWith(std::span<const std::uint8_t> bytes, const std::string& name, const fs::path& baseDir,
                         const GltfReadOptions& options) {
     if (bytes.size() < 4) return makeError(ErrorCode::InvalidInput, name + ": file is too short to be glTF");
+    // Meshopt fallback buffers and Draco accessors hold no data; stub them so tinygltf loads the rest.
+    const auto stubbed = gltf::stubDataTinygltfRefuses(bytes, std::memcmp(bytes.data(), "glTF", 4) == 0);
+    if (stubbed) bytes = *stubbed;
     tinygltf::TinyGLTF loader;
     ImageLoadContext ctx{options.loadImages};
     loader.SetImageLoader(loadImageTolerant, &ctx);
@@ -499,6 +534,8 @@ Result<Scene> parseWith(std::span<const std::uint8_t> bytes, const std::string& 
             if (c == '\n') c = ';';
         return makeError(ErrorCode::InvalidInput, name + ": " + reason);
     }
+    if (auto decoded = gltf::decodeMeshoptBufferViews(model, name); !decoded) return decoded.error();
+    if (auto decoded = gltf::decodeDracoPrimitives(model, name); !decoded) return decoded.error();
     auto scene = SceneBuilder(model, name).build();
     if (scene && !warn.empty()) {
         std::istringstream lines(warn);

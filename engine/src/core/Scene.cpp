@@ -25,6 +25,10 @@ void computeFlatNormals(MeshPrimitive& prim) {
     positions.reserve(prim.indices.size());
     normals.reserve(prim.indices.size());
     if (hasUv) uvs.reserve(prim.indices.size());
+    std::vector<std::uint8_t> semantics;
+    std::vector<std::uint32_t> featureIds;
+    const bool hasSemantics = prim.semantics.size() == prim.positions.size();
+    const bool hasFeatures = prim.featureIds.size() == prim.positions.size();
     for (std::size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
         const glm::vec3 a = prim.positions[prim.indices[t]];
         const glm::vec3 b = prim.positions[prim.indices[t + 1]];
@@ -36,11 +40,15 @@ void computeFlatNormals(MeshPrimitive& prim) {
             positions.push_back(prim.positions[prim.indices[t + k]]);
             normals.push_back(n);
             if (hasUv) uvs.push_back(prim.uvs[prim.indices[t + k]]);
+            if (hasSemantics) semantics.push_back(prim.semantics[prim.indices[t + k]]);
+            if (hasFeatures) featureIds.push_back(prim.featureIds[prim.indices[t + k]]);
         }
     }
     prim.positions = std::move(positions);
     prim.normals = std::move(normals);
     prim.uvs = std::move(uvs);
+    prim.semantics = std::move(semantics);
+    prim.featureIds = std::move(featureIds);
     prim.indices.resize(prim.positions.size());
     for (std::size_t i = 0; i < prim.indices.size(); ++i) prim.indices[i] = std::uint32_t(i);
 }

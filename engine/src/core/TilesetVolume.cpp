@@ -80,13 +80,13 @@ Sphere boxSphere(const OrientedBox& b) {
 
 } // namespace
 
-Sphere worldBoundingSphere(const TileNode& node) {
+Sphere worldBoundingSphere(const TileNode& node, const glm::dmat4& worldFromTileset) {
     if (node.citylod) return transformSphere(node.citylod->sphere, node.worldTransform);
     switch (node.boundingVolume.kind) {
     case BoundingVolumeKind::Box: return boxSphere(*worldBoundingBox(node));  // exact after the transform
     case BoundingVolumeKind::Sphere: return transformSphere(node.boundingVolume.sphere, node.worldTransform);
-    case BoundingVolumeKind::Region: return regionSphere(node.boundingVolume.region);
-    case BoundingVolumeKind::S2: return s2Sphere(node.boundingVolume.s2);
+    case BoundingVolumeKind::Region: return transformSphere(regionSphere(node.boundingVolume.region), worldFromTileset);
+    case BoundingVolumeKind::S2: return transformSphere(s2Sphere(node.boundingVolume.s2), worldFromTileset);
     }
     return {};
 }

@@ -61,6 +61,18 @@ bool LodSelector::visit(std::uint32_t index) {
         ++out.culled;
         return true;  // nothing visible to cover
     }
+    for (const Plane& p : options_.sectionPlanes) {  // rule 1, section planes
+        const double extent = n.hasBox ? std::abs(glm::dot(p.normal, n.box.halfAxes[0])) +
+                                             std::abs(glm::dot(p.normal, n.box.halfAxes[1])) +
+                                             std::abs(glm::dot(p.normal, n.box.halfAxes[2]))
+                                       : n.radius;
+        const double centerDistance = p.signedDistance(n.hasBox ? n.box.center : n.center);
+        if (centerDistance < -extent || p.signedDistance(n.center) < -n.radius) {
+            ++out.culled;
+            ++out.sectionCulled;
+            return true;  // clipped away entirely
+        }
+    }
     const double d = viewDistance(*view_, n.center, n.radius, options_.distance);  // rule 2
     const double px = n.radius / d * pixelScale_;                                  // rule 3
     const double metric = options_.metric == LodMetric::ScreenPixels
@@ -70,7 +82,8 @@ bool LodSelector::visit(std::uint32_t index) {
     const double threshold = (options_.metric == LodMetric::ScreenPixels ? options_.pixelThreshold : options_.sseThreshold) *
                              (wasRefined ? 1.0 - options_.hysteresis : 1.0 + options_.hysteresis);
     const bool resident = isResident(index);
-    if (n.childCount == 0 || !(metric > threshold)) {  // rule 5, unrefined
+    // maxDrawLevel: a node above it is refined whatever its size (the benchmark baselines).
+    if (n.childCount == 0 || (!(metric > threshold) && n.level <= options_.maxDrawLevel)) {  // rule 5, unrefined
         if (resident) {
             if (n.hasContent) out.draw.push_back(index);
             return true;
@@ -109,7 +122,7 @@ void LodSelector::select(const ViewState& view, std::span<const TileState> resid
                          LodSelection& out) {
     out.draw.clear();
     out.loads.clear();
-    out.visited = out.culled = out.refined = out.fallbacks = out.loadCandidates = 0;
+    out.visited = out.culled = out.refined = out.fallbacks = out.loadCandidates = out.sectionCulled = 0;
     out.triangles = 0;
     if (tree_->nodes.empty() || !view.valid()) return;
     if (refinedFrame_.size() != tree_->nodes.size()) refinedFrame_.assign(tree_->nodes.size(), 0);

@@ -15,7 +15,7 @@ LodTree makeLodTree(const TileTree& tree) {
     for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
         const TileNode& t = tree.nodes[i];
         LodNode& n = out.nodes[i];
-        const Sphere s = worldBoundingSphere(t);
+        const Sphere s = worldBoundingSphere(t, tree.worldFromTileset);
         n.center = s.center;
         n.radius = s.radius;
         n.geometricError = t.geometricError;

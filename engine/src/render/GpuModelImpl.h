@@ -12,13 +12,15 @@ namespace citylod {
 
 struct GpuPrimitive {
     gl::VertexArray vao;
-    gl::Buffer vertices;  // interleaved position(3) normal(3) uv(2) floats
+    gl::Buffer vertices;  // interleaved position(3) normal(3) uv(2) semantic(1) capable(1: kCapOpen/Outward/Inward) floats
     gl::Buffer indices;   // uint32
     GLsizei indexCount = 0;
     glm::dvec3 origin{0.0};
     glm::vec4 baseColor{1.0f};
     int texture = -1;  // index into GpuModel::Impl::textures
     bool doubleSided = false;
+    bool anyCapable = false;  // some vertex belongs to a closed feature (section passes skip it otherwise)
+    bool anyInward = false;   // some closed feature faces inward (its stencil pass runs with swapped ops)
 };
 
 struct GpuModel::Impl {
@@ -27,6 +29,7 @@ struct GpuModel::Impl {
     std::size_t triangles = 0;
     std::size_t bytes = 0;
     Box3 bounds;
+    std::size_t closedFeatures = 0, openFeatures = 0;  // closedFeatureVertices (Section.h)
 };
 
 } // namespace citylod

@@ -3,11 +3,13 @@
 #include "../gl/Program.h"
 #include "../gl/TimerQuery.h"
 #include "GpuModelImpl.h"
+#include "SectionCaps.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 
 namespace citylod {
 
@@ -19,9 +21,19 @@ std::size_t GpuModel::triangleCount() const { return impl_->triangles; }
 std::size_t GpuModel::gpuBytes() const { return impl_->bytes; }
 const Box3& GpuModel::bounds() const { return impl_->bounds; }
 
+namespace {
+void enableClipDistances(int count) {
+    for (int k = 0; k < kMaxSectionPlanes; ++k) {
+        if (k < count) glEnable(GLenum(GL_CLIP_DISTANCE0 + k));
+        else glDisable(GLenum(GL_CLIP_DISTANCE0 + k));
+    }
+}
+} // namespace
+
 struct Renderer::Impl {
     gl::Program mesh;
     gl::Program sky;
+    glm::mat4 inverseRotationViewProjection{1.0f};  // of this frame, for the sky drawn in endFrame
     gl::Program lines;
     gl::VertexArray lineVao;
     gl::Buffer lineBuffer;
@@ -35,6 +47,8 @@ struct Renderer::Impl {
     RenderSettings settings;
     FrameStats stats;
     std::chrono::steady_clock::time_point frameStart;
+    std::optional<SectionCaps> caps;
+    SectionFrame sectionFrame;
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -57,6 +71,9 @@ Result<Renderer> Renderer::create() {
     r.impl_->mesh.set("uTexture", 0);
     r.impl_->emptyVao = gl::VertexArray::create();
     r.impl_->timer = gl::GpuTimer::create();
+    auto caps = SectionCaps::create();
+    if (!caps) return caps.error();
+    r.impl_->caps = std::move(*caps);
     return r;
 }
 
@@ -71,24 +88,37 @@ GpuModel Renderer::upload(const Scene& scene) const {
         // Full mip chain is 4/3 of the base level.
         m.bytes += std::size_t(scene.textures[i].image.width) * scene.textures[i].image.height * 4 * 4 / 3;
     }
-    for (const MeshPrimitive& p : scene.primitives) {
+    const CapabilityReport closed = closedFeatureVertices(scene);
+    m.closedFeatures = closed.closedFeatures;
+    m.openFeatures = closed.openFeatures;
+    for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
+        const MeshPrimitive& p = scene.primitives[pi];
         if (p.indices.empty() || p.positions.empty()) continue;
         std::vector<float> interleaved;
-        interleaved.reserve(p.positions.size() * 8);
+        interleaved.reserve(p.positions.size() * 10);
+        bool anyCapable = false, anyInward = false;
         for (std::size_t i = 0; i < p.positions.size(); ++i) {
             const glm::vec3 n = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
             const glm::vec2 uv = i < p.uvs.size() ? p.uvs[i] : glm::vec2(0.0f);
+            const float semantic = i < p.semantics.size() ? float(p.semantics[i]) : 0.0f;
+            const std::uint8_t capable = closed.capable[pi][i];
+            anyCapable = anyCapable || capable != kCapOpen;
+            anyInward = anyInward || capable == kCapInward;
             interleaved.insert(interleaved.end(), {p.positions[i].x, p.positions[i].y, p.positions[i].z, n.x, n.y,
-                                                   n.z, uv.x, uv.y});
+                                                   n.z, uv.x, uv.y, semantic, float(capable)});
         }
         GpuPrimitive g;
         g.vertices = gl::Buffer::fromSpan(std::span<const float>(interleaved));
         g.indices = gl::Buffer::fromSpan(std::span<const std::uint32_t>(p.indices));
         g.vao = gl::VertexArray::create();
-        const GLsizei stride = 8 * sizeof(float);
+        const GLsizei stride = 10 * sizeof(float);
         g.vao.attribute(0, 0, g.vertices, 3, stride, 0);
         g.vao.attribute(1, 0, g.vertices, 3, stride, 3 * sizeof(float));
         g.vao.attribute(2, 0, g.vertices, 2, stride, 6 * sizeof(float));
+        g.vao.attribute(3, 0, g.vertices, 1, stride, 8 * sizeof(float));
+        g.vao.attribute(4, 0, g.vertices, 1, stride, 9 * sizeof(float));
+        g.anyCapable = anyCapable;
+        g.anyInward = anyInward;
         g.vao.elements(g.indices);
         g.indexCount = GLsizei(p.indices.size());
         g.origin = p.origin;
@@ -130,17 +160,7 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     glClearStencil(0);
     glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 
-    // Sky: depth test off, no depth writes; the geometry drawn afterwards covers it.
-    glDisable(GL_DEPTH_TEST);
-    glDepthMask(GL_FALSE);
-    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
-    s.sky.use();
-    s.sky.set("uInverseViewProjection", glm::mat4(glm::inverse(projection * s.rotationView)));
-    s.sky.set("uHorizonColor", settings.horizonColor);
-    s.sky.set("uZenithColor", settings.zenithColor);
-    s.emptyVao.bind();
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-
+    s.inverseRotationViewProjection = glm::mat4(glm::inverse(projection * s.rotationView));
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDepthMask(GL_TRUE);
@@ -152,6 +172,34 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     s.mesh.set("uHorizonColor", settings.horizonColor);
     s.mesh.set("uZenithColor", settings.zenithColor);
     s.mesh.set("uFogDensity", settings.fogDensity);
+
+    // Section planes: clip distances in every geometry shader (mesh: view frame, lines: eye-relative).
+    s.sectionFrame = SectionFrame{framebuffer, extent, camera.eye, s.rotationView, s.projection};
+    const int clipCount = int(std::min<std::size_t>(settings.section.planes.size(), kMaxSectionPlanes));
+    for (int k = 0; k < clipCount; ++k) {
+        const Plane& p = settings.section.planes[std::size_t(k)];
+        const std::string name = "uClipPlanes[" + std::to_string(k) + "]";
+        s.mesh.set(name.c_str(), SectionCaps::viewPlane(s.sectionFrame, p));
+        s.lines.set(name.c_str(), glm::vec4(glm::vec3(p.normal), float(glm::dot(p.normal, camera.eye) + p.d)));
+    }
+    s.mesh.set("uClipCount", clipCount);
+    s.lines.set("uClipCount", clipCount);
+    enableClipDistances(clipCount);
+}
+
+Result<void> Renderer::drawSectionCaps(std::span<const GpuModel* const> models) {
+    Impl& s = *impl_;
+    if (!s.settings.section.active() || !s.settings.section.caps) return {};
+    auto st = s.caps->draw(s.sectionFrame, s.settings.section, models);
+    // Back to the state draw() expects: mesh program, all planes clipping, fill mode as configured.
+    s.mesh.use();
+    enableClipDistances(int(std::min<std::size_t>(s.settings.section.planes.size(), kMaxSectionPlanes)));
+    glPolygonMode(GL_FRONT_AND_BACK, s.settings.wireframe ? GL_LINE : GL_FILL);
+    if (!st) return st.error();
+    s.stats.sectionCaps += st->capsDrawn;
+    s.stats.sectionOpenFeatures += st->openFeatures;
+    s.stats.draws += st->draws;
+    return {};
 }
 
 void Renderer::draw(const GpuModel& model) { draw(model, DrawOptions{}); }
@@ -201,8 +249,25 @@ void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec
 
 FrameStats Renderer::endFrame() {
     Impl& s = *impl_;
+    // Sky last, at the far plane with GL_LEQUAL and no depth writes: it shades only the pixels nothing
+    // covered. Drawn first it would shade every pixel once more, and llvmpipe is fill-bound.
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_CULL_FACE);
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    enableClipDistances(0);
+    s.sky.use();
+    s.sky.set("uInverseViewProjection", s.inverseRotationViewProjection);
+    s.sky.set("uHorizonColor", s.settings.horizonColor);
+    s.sky.set("uZenithColor", s.settings.zenithColor);
+    s.emptyVao.bind();
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
     s.timer.end();
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    enableClipDistances(0);
     glBindVertexArray(0);
     s.stats.gpuMs = s.timer.collect(false);
     s.stats.cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s.frameStart).count();

@@ -1,10 +1,8 @@
 // Worker-side decoding of tile content: file -> glTF -> Scene in the world frame.
 #include "citylod/core/FileIo.h"
-#include "citylod/core/GltfSceneReader.h"
+#include "citylod/core/TileContent.h"
 #include "citylod/engine/TileStreamer.h"
 
-#include <algorithm>
-#include <cctype>
 
 namespace citylod {
 
@@ -31,14 +29,10 @@ TileDecoder makeFileTileDecoder(const TileTree& tree) {
         if (node >= tree.nodes.size())
             return makeError(ErrorCode::Internal, "tile " + std::to_string(node) + ": no such node");
         const std::filesystem::path path = tree.contentPath(node);
-        std::string ext = path.extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        if (ext != ".glb" && ext != ".gltf")
-            return makeError(ErrorCode::Unsupported, path.string() + ": tile " + std::to_string(node) +
-                                                         ": content type '" + ext + "' is not supported (glTF only)");
         auto bytes = readFileBytes(path);
         if (!bytes) return bytes.error();
-        auto scene = readGltfSceneFromMemory(*bytes, path.string(), path.parent_path());
+        // glTF, GLB or b3dm by the first bytes; other formats fail this tile only, with their name.
+        auto scene = readTileContent(*bytes, path.string() + " (tile " + std::to_string(node) + ")", path.parent_path());
         if (!scene) return scene.error();
         transformScene(*scene, tree.nodes[node].worldTransform);
         return scene;

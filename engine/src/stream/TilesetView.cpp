@@ -4,6 +4,8 @@
 #include "../render/TileRenderer.h"
 #include "citylod/engine/ViewState.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 
@@ -24,7 +26,9 @@ Result<TileTree> readTilesetArgument(const std::filesystem::path& tilesetOrDir) 
         std::filesystem::is_directory(tilesetOrDir, ec) ? tilesetOrDir / "tileset.json" : tilesetOrDir;
     if (!std::filesystem::exists(file, ec))
         return makeError(ErrorCode::NotFound, file.string() + ": no such tileset file");
-    return readTileset(file);
+    auto tree = readTileset(file);
+    if (tree) placeInLocalFrame(*tree);  // geocentric tilesets: east-north-up metres, z up
+    return tree;
 }
 
 void assignLevels(const TileTree& tree, LodTree& lod) {
@@ -97,6 +101,15 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     streamer_->beginFrame();
     const auto selectStart = Clock::now();
     const ViewState view = viewFromCamera(camera, std::max(extent.width, 1), std::max(extent.height, 1));
+    if (selector_->options().sectionPlanes.size() != settings.section.planes.size() ||
+        !std::equal(settings.section.planes.begin(), settings.section.planes.end(),
+                    selector_->options().sectionPlanes.begin(), [](const Plane& a, const Plane& b) {
+                        return a.normal == b.normal && a.d == b.d;
+                    })) {
+        LodOptions lod = selector_->options();
+        lod.sectionPlanes = settings.section.planes;
+        selector_->setOptions(lod);
+    }
     selector_->select(view, streamer_->residency(), streamer_->loadsInFlight(), selection_);
     st.selectMs = msSince(selectStart);
     streamer_->request(selection_.loads, selection_.draw);
@@ -104,7 +117,15 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     RenderSettings rs = settings;
     if (options_.debug == DebugView::Wireframe) rs.wireframe = true;
     renderer_->beginFrame(framebuffer, extent, camera, rs);
+    // Front to back by the nearest point of each node's sphere: the depth test then rejects occluded
+    // fragments of farther tiles before they are shaded (llvmpipe tests depth early too, and is fill-bound).
+    drawOrder_.clear();
     for (std::uint32_t n : selection_.draw) {
+        const LodNode& ln = lod_.nodes[n];
+        drawOrder_.push_back({glm::distance(ln.center, camera.eye) - ln.radius, n});
+    }
+    std::sort(drawOrder_.begin(), drawOrder_.end());
+    for (const auto& [nearest, n] : drawOrder_) {
         const GpuModel* model = store_->gpu.model(n);
         if (!model) continue;  // cannot happen: drawn nodes are resident (kept for safety)
         const int level = lod_.nodes[n].level;
@@ -112,6 +133,15 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
         DrawOptions d;
         if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(level), options_.levelTintStrength);
         renderer_->draw(*model, d);
+    }
+    if (settings.section.active() && settings.section.caps) {
+        drawnModels_.clear();
+        for (std::uint32_t n : selection_.draw)
+            if (const GpuModel* model = store_->gpu.model(n)) drawnModels_.push_back(model);
+        if (auto ok = renderer_->drawSectionCaps(drawnModels_); !ok && !capErrorLogged_) {
+            spdlog::warn("section caps disabled: {}", ok.error().message);
+            capErrorLogged_ = true;
+        }
     }
     if (options_.debug == DebugView::Bounds) {
         // One batch per palette colour, so a frame costs at most kLevelPaletteSize line draws.

@@ -219,6 +219,9 @@ std::vector<GenObject> buildFeature(const DistrictPlan& plan, std::size_t index)
     }
     if (b.interiors)
         for (auto& child : buildInterior(b)) {
+            // Same LoD as the shell: readers keep one LoD per building, and the interior must survive
+            // that choice to reach the tiles (cross-section demo).
+            child.lod = out.front().lod;
             out.front().children.push_back(child.id);
             out.push_back(std::move(child));
         }

@@ -60,10 +60,12 @@ public:
             // Every point in shells > r is at least r * cell_ away (minus the cell the point is in).
             const double reach = double(r - 1) * cell_;
             if (reach > 0 && reach * reach > best2) break;
+            // Only the surface of the (2r+1)^3 cube: inside rows visit their two end cells only.
             for (int x = c.x - r; x <= c.x + r; ++x)
-                for (int y = c.y - r; y <= c.y + r; ++y)
-                    for (int z = c.z - r; z <= c.z + r; ++z) {
-                        if (std::max({std::abs(x - c.x), std::abs(y - c.y), std::abs(z - c.z)}) != r) continue;
+                for (int y = c.y - r; y <= c.y + r; ++y) {
+                    const bool side = std::abs(x - c.x) == r || std::abs(y - c.y) == r;
+                    const int zStep = side || r == 0 ? 1 : 2 * r;
+                    for (int z = c.z - r; z <= c.z + r; z += zStep) {
                         auto it = cells_.find(key({x, y, z}));
                         if (it == cells_.end()) continue;
                         for (auto t : it->second) {
@@ -74,6 +76,7 @@ public:
                             best2 = std::min(best2, glm::dot(d, d));
                         }
                     }
+                }
         }
         return std::sqrt(best2);
     }

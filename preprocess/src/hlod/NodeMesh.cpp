@@ -100,6 +100,12 @@ NodeMesh buildingMesh(const CityModel& model, std::size_t buildingIndex) {
         const auto patchIndex = std::uint32_t(mesh.patchTable.size());
         mesh.patchTable.push_back(patch);
         const glm::vec3 n = glm::vec3(newellNormal(s.rings[0]));
+        // Surfaces of constructive elements (slabs, interior walls: VolumeKind::Wall) carry the structure
+        // class Wall in the tiles, so a section cap through them reads "building structure" and not
+        // "room" (their faces are interior-wall/floor/ceiling surfaces like a room's; capClass, Section.h).
+        const bool structure = s.volume >= 0 && std::size_t(s.volume) < b.volumes.size() &&
+                               b.volumes[std::size_t(s.volume)].kind == VolumeKind::Wall;
+        const SemanticClass semantic = structure ? SemanticClass::Wall : s.semantic;
         const auto base = std::uint32_t(mesh.positions.size());
         std::uint32_t count = 0;
         for (std::size_t r = 0; r < s.rings.size(); ++r) {
@@ -110,7 +116,7 @@ NodeMesh buildingMesh(const CityModel& model, std::size_t buildingIndex) {
                 if (textured && v < s.uvs[r].size()) uv = glm::vec2(s.uvs[r][v]);
                 mesh.uvs.push_back(uv);
                 mesh.features.push_back(std::uint32_t(buildingIndex));
-                mesh.semantics.push_back(s.semantic);
+                mesh.semantics.push_back(semantic);
                 mesh.patches.push_back(patchIndex);
                 ++count;
             }

@@ -85,6 +85,49 @@ NodeMesh extractFeature(const NodeMesh& mesh, std::uint32_t feature) {
     return part;
 }
 
+std::vector<FeaturePart> splitByFeature(const NodeMesh& mesh) {
+    std::vector<std::uint32_t> features;
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) features.push_back(mesh.features[mesh.indices[t]]);
+    std::vector<std::uint32_t> sorted = features;
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    std::unordered_map<std::uint32_t, std::uint32_t> partOf;
+    std::vector<FeaturePart> parts(sorted.size());
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+        partOf[sorted[k]] = std::uint32_t(k);
+        parts[k].feature = sorted[k];
+    }
+    constexpr auto kNone = std::uint32_t(-1);
+    // Vertex -> (part, local index); a vertex shared by triangles of two features is copied into both.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> local(mesh.vertexCount(), {kNone, kNone});
+    std::vector<std::unordered_map<std::uint32_t, std::uint32_t>> patchLocal(parts.size());
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const std::uint32_t pi = partOf[features[t / 3]];
+        FeaturePart& part = parts[pi];
+        NodeMesh& m = part.mesh;
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = mesh.indices[t + std::size_t(k)];
+            if (local[v].first != pi) {
+                const std::uint32_t gp = mesh.patches[v];
+                auto [it, added] = patchLocal[pi].try_emplace(gp, std::uint32_t(m.patchTable.size()));
+                if (added) {
+                    m.patchTable.push_back(mesh.patchTable[gp]);
+                    part.globalPatch.push_back(gp);
+                }
+                m.positions.push_back(mesh.positions[v]);
+                m.normals.push_back(mesh.normals[v]);
+                m.uvs.push_back(mesh.uvs[v]);
+                m.features.push_back(mesh.features[v]);
+                m.semantics.push_back(mesh.semantics[v]);
+                m.patches.push_back(it->second);
+                local[v] = {pi, std::uint32_t(m.positions.size() - 1)};
+            }
+            m.indices.push_back(local[v].second);
+        }
+    }
+    return parts;
+}
+
 namespace {
 SimplifyResult simplifyWhole(const NodeMesh& mesh, const SimplifyOptions& options);
 }
@@ -95,15 +138,10 @@ SimplifyResult simplifyMesh(const NodeMesh& mesh, const SimplifyOptions& options
     const double extent = std::max({box.size().x, box.size().y, box.size().z});
     const double absLimit = options.maxRelativeError * extent;
     const double share = double(options.targetTriangles) / double(std::max<std::size_t>(mesh.triangleCount(), 1));
-    std::vector<std::uint32_t> features;
-    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) features.push_back(mesh.features[mesh.indices[t]]);
-    std::sort(features.begin(), features.end());
-    features.erase(std::unique(features.begin(), features.end()), features.end());
     SimplifyResult result;
     result.mesh.patchTable = mesh.patchTable;
-    std::vector<std::uint32_t> ownPatches;
-    for (auto f : features) {
-        NodeMesh part = features.size() == 1 ? mesh : extractFeature(mesh, f);
+    for (FeaturePart& fp : splitByFeature(mesh)) {
+        NodeMesh& part = fp.mesh;
         const Box3 pb = part.bounds();
         const double pe = std::max({pb.size().x, pb.size().y, pb.size().z, 1e-6});
         SimplifyOptions po = options;
@@ -113,7 +151,6 @@ SimplifyResult simplifyMesh(const NodeMesh& mesh, const SimplifyOptions& options
         po.maxRelativeError = std::min(1.0, absLimit / pe);
         SimplifyResult r = simplifyWhole(part, po);
         result.absoluteError = std::max(result.absoluteError, r.absoluteError);
-        // Patches index the shared table: append without renumbering.
         const auto base = std::uint32_t(result.mesh.positions.size());
         NodeMesh& m = result.mesh;
         m.positions.insert(m.positions.end(), r.mesh.positions.begin(), r.mesh.positions.end());
@@ -121,7 +158,13 @@ SimplifyResult simplifyMesh(const NodeMesh& mesh, const SimplifyOptions& options
         m.uvs.insert(m.uvs.end(), r.mesh.uvs.begin(), r.mesh.uvs.end());
         m.features.insert(m.features.end(), r.mesh.features.begin(), r.mesh.features.end());
         m.semantics.insert(m.semantics.end(), r.mesh.semantics.begin(), r.mesh.semantics.end());
-        m.patches.insert(m.patches.end(), r.mesh.patches.begin(), r.mesh.patches.end());
+        // The part's patches back to the shared table; flat variants it added get slots at our end.
+        std::vector<std::uint32_t> toOurs = fp.globalPatch;
+        for (std::size_t k = fp.globalPatch.size(); k < r.mesh.patchTable.size(); ++k) {
+            toOurs.push_back(std::uint32_t(m.patchTable.size()));
+            m.patchTable.push_back(r.mesh.patchTable[k]);
+        }
+        for (auto p : r.mesh.patches) m.patches.push_back(toOurs[p]);
         for (auto i : r.mesh.indices) m.indices.push_back(base + i);
     }
     result.relativeError = extent > 0 ? result.absoluteError / extent : 0.0;
@@ -166,6 +209,19 @@ SimplifyResult simplifyWhole(const NodeMesh& mesh, const SimplifyOptions& option
     result.absoluteError = double(error) * double(meshopt_simplifyScale(fpos.data(), wpos.size(), 3 * sizeof(float)));
 
     // Attribute transfer: per corner, the input vertex at that position whose normal best matches the face.
+    // A triangle whose corners come from different patches (source surfaces) has no consistent UVs: it gets
+    // a flat variant of its first corner's patch (the texture's mean colour), appended to the table once.
+    result.mesh.patchTable = mesh.patchTable;
+    std::unordered_map<std::uint32_t, std::uint32_t> flatVariant;
+    auto flatOf = [&](std::uint32_t patch) {
+        auto [it, added] = flatVariant.try_emplace(patch, std::uint32_t(result.mesh.patchTable.size()));
+        if (added) {
+            MeshPatch flat = mesh.patchTable[patch];
+            flat.flatMean = true;
+            result.mesh.patchTable.push_back(flat);
+        }
+        return it->second;
+    };
     std::vector<Packed> corners;
     std::vector<std::uint32_t> indices;
     corners.reserve(n);
@@ -184,16 +240,19 @@ SimplifyResult simplifyWhole(const NodeMesh& mesh, const SimplifyOptions& option
                 if (d > best) best = d, chosen[k] = v;
             }
         }
+        const std::uint32_t patch = mesh.patches[chosen[0]];
+        const bool onePatch = mesh.patches[chosen[1]] == patch && mesh.patches[chosen[2]] == patch;
+        const bool textured = mesh.patchTable[patch].texture >= 0 && !mesh.patchTable[patch].flatMean;
         for (int k = 0; k < 3; ++k) {
             Packed pv = pack(mesh, chosen[k]);
             pv.nx = fn.x, pv.ny = fn.y, pv.nz = fn.z;
-            pv.patch = std::uint32_t(mesh.patches[chosen[0]]);  // one appearance per triangle
+            pv.patch = onePatch || !textured ? patch : flatOf(patch);  // one appearance per triangle
+            if (!onePatch && textured) pv.u = pv.v = 0.0f;
             indices.push_back(std::uint32_t(corners.size()));
             corners.push_back(pv);
         }
     }
     weldAndOptimize(corners, indices);
-    result.mesh.patchTable = mesh.patchTable;
     unpack(corners, result.mesh);
     result.mesh.indices = std::move(indices);
     return result;

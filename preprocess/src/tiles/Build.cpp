@@ -6,8 +6,10 @@
 
 #include "citylod/core/FileIo.h"
 #include "citylod/preprocess/Conflate.h"
+#include "citylod/preprocess/Georeference.h"
 #include "citylod/preprocess/Simplify.h"
 #include "citylod/preprocess/TileWriter.h"
+#include "tiles/BuildJournal.h"
 #include "tiles/TileOutput.h"
 
 #include <nlohmann/json.hpp>
@@ -31,11 +33,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct ManifestEntry {
-    std::string hash;
-    std::size_t bytes = 0;
-    double error = 0.0;
-};
+using tiles::ManifestEntry;
 
 std::string tileUri(int node) { return "tiles/" + std::to_string(node) + ".glb"; }
 
@@ -135,9 +133,15 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         spdlog::info("build: removed {} unfinished temporary files of an interrupted build", stale);
     const auto manifestPath = o.out / "build-manifest.json";
     std::map<int, ManifestEntry> manifest;
-    if (o.resume) manifest = loadManifest(manifestPath, o.fingerprint);
+    const auto journalPath = o.out / "build-journal.txt";
+    if (o.resume) {
+        manifest = loadManifest(manifestPath, o.fingerprint);
+        if (const std::size_t n = tiles::BuildJournal::load(journalPath, o.fingerprint, manifest))
+            spdlog::info("build: the journal of an interrupted build lists {} finished nodes", n);
+    }
+    tiles::BuildJournal journal;
+    if (auto j = journal.open(journalPath, o.fingerprint, o.resume); !j) return j.error();
     std::mutex manifestMutex;
-    auto lastFlush = Clock::now();
 
     // Leaf meshes, one per building: leaves draw them, every node's error is measured against them.
     std::vector<std::shared_ptr<const NodeMesh>> leafMesh(model.buildings.size());
@@ -159,6 +163,7 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
     for (std::size_t i = 0; i < nodeCount; ++i) byLevel[heightOf(int(i))].push_back(int(i));
     std::vector<NodeOut> out(nodeCount);
     const Operator fallbackOp = defaultOperator(o.hlod);
+    MipCache mips;  // source textures' mip chains, built once for all nodes
     std::atomic<std::size_t> done{0}, resumed{0}, written{0};
     std::atomic<std::int64_t> nsMesh{0}, nsAtlas{0}, nsError{0}, nsWrite{0};
     std::atomic<std::size_t> edgesIn{0}, edgesCollapse{0}, edgesRemove{0};
@@ -225,7 +230,7 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         t0 = Clock::now();
         AtlasOptions ao = o.atlas;
         ao.texelBudget = leaf ? o.leafTexelBudget : texelBudgetForPixels(o.tau, o.texelFactor);
-        AtlasResult atlas = buildAtlas(mesh, model.textures, ao);
+        AtlasResult atlas = buildAtlas(mesh, model.textures, ao, &mips);
         for (int t : atlas.missingTextures) {
             std::lock_guard lock(warnMutex);
             if (warnedTextures.insert(t).second && warnedTextures.size() <= 5)
@@ -264,16 +269,15 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         content.name = "node " + std::to_string(index);
         auto glb = encodeGlb(content);
         if (!glb) return glb.error();
-        if (auto w = writeFileAtomic(path, *glb); !w) return w;
+        // No fsync per tile: --resume re-hashes every tile against the manifest before trusting it.
+        if (auto w = writeFileAtomic(path, *glb, WriteSync::ProcessCrashSafe); !w) return w;
         no.bytes = glb->size();
         ++written;
         {
             std::lock_guard lock(manifestMutex);
-            manifest[index] = ManifestEntry{hashHex(*glb), glb->size(), no.error};
-            if (since(lastFlush) > 1.0) {
-                lastFlush = Clock::now();
-                if (auto w = saveManifest(manifestPath, o.fingerprint, manifest); !w) return w;
-            }
+            const ManifestEntry entry{hashHex(*glb), glb->size(), no.error};
+            manifest[index] = entry;
+            if (auto w = journal.append(index, entry); !w) return w;
         }
         nsWrite += ns(t0);
         return {};
@@ -306,6 +310,7 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
             for (int c : tree.nodes[std::size_t(n)].children) out[std::size_t(c)].mesh.reset();
     }
     if (auto w = saveManifest(manifestPath, o.fingerprint, manifest); !w) return w.error();
+    journal.finish();  // everything it held is in the manifest now
     if (warnedTextures.size() > 5)
         spdlog::warn("{} textures in all are missing or undecodable (first 5 named above)", warnedTextures.size());
     report.missingTextureWarnings = warnedTextures.size();
@@ -344,10 +349,12 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         for (int b : cn.buildings) t.buildingIds.push_back(model.buildings[std::size_t(b)].id);
         t.triangles = no.triangles;
     }
-    // The local frame sits at the model origin of the source CRS (georeferencing to ECEF: a later issue).
+    // The root transform places the local frame on the globe (ECEF, Georeference.h) or keeps it local.
     report.tileset = o.out / "tileset.json";
     const double rootError = std::max(error[std::size_t(tree.root)], out[std::size_t(tree.root)].sphere.radius);
-    if (auto w = tiles::writeTilesetFile(report.tileset, tileList, model.origin, rootError); !w) return w.error();
+    auto geo = georeference(model, o.frame);
+    if (!geo) return geo.error();
+    if (auto w = tiles::writeTilesetFile(report.tileset, tileList, geo->rootTransform, rootError); !w) return w.error();
 
     std::map<int, LevelStats> stats;
     for (std::size_t n = 0; n < nodeCount; ++n) {
@@ -355,8 +362,13 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         LevelStats& s = stats[tree.nodes[n].level];
         if (s.nodes == 0) s.minError = s.maxError = error[n];
         s.level = tree.nodes[n].level;
-        ++s.nodes;
-        s.triangles += no.triangles;
+        if (tree.nodes[n].reason.find("(k-d half)") != std::string::npos) {
+            ++s.kdHalves;
+            s.kdTriangles += no.triangles;
+        } else {
+            ++s.nodes;
+            s.triangles += no.triangles;
+        }
         s.bytes += no.bytes;
         s.atlasTexels += no.atlasTexels;
         s.largestAtlasSide = std::max(s.largestAtlasSide, no.atlasSide);

@@ -25,8 +25,9 @@ struct TileOut {
     std::uint64_t triangles = 0;
 };
 
-// Writes tileset.json (3D Tiles 1.1, REPLACE, box volumes, root transform = translation to `origin`).
+// Writes tileset.json (3D Tiles 1.1, REPLACE, box volumes, the root tile's transform = rootTransform:
+// the georeference, local model frame -> ECEF, or identity for a local tileset).
 Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vector<TileOut>& tiles,
-                              const glm::dvec3& origin, double geometricError);
+                              const glm::dmat4& rootTransform, double geometricError);
 
 } // namespace citylod::tiles

@@ -1,15 +1,14 @@
 // tileset.json for an HLOD build through core's 3D Tiles 1.1 writer (Tileset.h): REPLACE refinement, axis
-// aligned boxes as `box` volumes, root transform = translation to the model origin in its source CRS.
+// aligned boxes as `box` volumes, root transform = the georeference (Georeference.h): local frame -> ECEF.
 
 #include "TileOutput.h"
 
 #include "citylod/core/Tileset.h"
 
-#include <glm/gtc/matrix_transform.hpp>
 
 namespace citylod::tiles {
 
-Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vector<TileOut>& in, const glm::dvec3& origin,
+Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vector<TileOut>& in, const glm::dmat4& rootTransform,
                               double geometricError) {
     TileTree tree;
     tree.baseDir = path.parent_path();
@@ -37,7 +36,7 @@ Result<void> writeTilesetFile(const std::filesystem::path& path, const std::vect
         ex.triangleCount = s.triangles;
         t.citylod = std::move(ex);
     }
-    if (!tree.nodes.empty()) tree.nodes[0].transform = glm::translate(glm::dmat4(1.0), origin);
+    if (!tree.nodes.empty()) tree.nodes[0].transform = rootTransform;
     for (auto& t : tree.nodes)
         t.worldTransform = t.parent < 0 ? t.transform : tree.nodes[std::size_t(t.parent)].worldTransform * t.transform;
     return writeTileset(tree, path);

@@ -112,3 +112,62 @@ TEST(Atlas, MissingImageBecomesFlatMaterialColour) {
     EXPECT_EQ(p[1], 255);
     EXPECT_EQ(p[0], 0);
 }
+
+TEST(Atlas, PatchesRepeatingOneImageShareOneRectangle) {
+    // Two walls of the same facade texture, one at u 0..2 and one at u 5..7: shifting the second by 5 whole
+    // periods shows the same texels, so both map into one baked 8x4 rectangle instead of two.
+    TexturePool pool;
+    TextureEntry e;
+    e.name = "half.png";
+    e.path = writeHalfImage();
+    e.exists = true;
+    const int t = pool.add(e);
+    NodeMesh m = quad(t);
+    NodeMesh second = quad(t);
+    for (auto& uv : second.uvs) uv.x += 5.0f;
+    for (auto& p : second.positions) p.y += 3.0;
+    m.append(second);
+    const AtlasResult a = buildAtlas(m, pool);
+    EXPECT_EQ(a.texturedRegions, 1u);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(glm::distance(a.uvs[std::size_t(k)], a.uvs[std::size_t(k) + 4]), 0.0f, 1e-6f) << k;
+}
+
+TEST(Atlas, MipChainHalvesWithBoxFilter) {
+    // 4x4 left red / right blue: level 1 is 2x2 with the same halves, level 2 (1x1) averages to purple.
+    Image img = makeImage(4, 4, 3, 0);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) {
+            img.at(x, y)[0] = x < 2 ? 255 : 0;
+            img.at(x, y)[2] = x < 2 ? 0 : 255;
+        }
+    const std::vector<Image> levels = buildMipChain(img);
+    ASSERT_EQ(levels.size(), 3u);
+    EXPECT_EQ(levels[1].width, 2);
+    EXPECT_EQ(levels[1].at(0, 0)[0], 255);
+    EXPECT_EQ(levels[1].at(1, 1)[2], 255);
+    EXPECT_EQ(levels[2].width, 1);
+    EXPECT_NEAR(levels[2].at(0, 0)[0], 128, 1);
+    EXPECT_NEAR(levels[2].at(0, 0)[2], 128, 1);
+}
+
+TEST(Atlas, DownscaledBakeAveragesInsteadOfAliasing) {
+    // A quad repeating the red/blue image 64 times across, baked into a budget of ~16 texels across: each
+    // atlas texel covers 4 repeats, so it must be the average (purple), not whichever colour a point hits.
+    TexturePool pool;
+    TextureEntry e;
+    e.name = "half.png";
+    e.path = writeHalfImage();
+    e.exists = true;
+    const int t = pool.add(e);
+    NodeMesh m = quad(t);
+    for (auto& uv : m.uvs) uv.x *= 32.0f;  // u 0..64: 256 source texels across
+    AtlasOptions o;
+    o.texelBudget = 16 * 4;                // 256x4 source texels -> about 16x0.25
+    o.minRegionSide = 1;
+    const AtlasResult a = buildAtlas(m, pool, o);
+    ASSERT_EQ(a.texturedRegions, 1u);
+    const glm::vec2 mid = 0.5f * (a.uvs[0] + a.uvs[2]);
+    const std::uint8_t* p = texelAt(a.image, mid);
+    EXPECT_NEAR(p[0], 128, 40);
+    EXPECT_NEAR(p[2], 128, 40);
+}

@@ -93,3 +93,80 @@ TEST(Hausdorff, IdenticalIsZeroAndShiftedIsTheShift) {
     // The farthest point of b from a is on b's top face (z = 13): 3 m above a's top.
     EXPECT_NEAR(sampledHausdorff(a, b), 3.0, 1e-6);
 }
+
+TEST(Simplify, TrianglesJoiningTwoSurfacesGoFlatInsteadOfMixingUvs) {
+    // A 10 m square at z = 0 of 4x4 quads: the left half is surface (patch) 0 with texture 0, the right half
+    // patch 1 with texture 1, UVs = position / 10. Simplified to 2 triangles, each remaining triangle has a
+    // corner at x = 0 (only patch 0 has vertices there) and one at x = 10 (only patch 1): no single UV
+    // parametrisation covers it, so it must be drawn flat (flatMean) rather than textured with mixed UVs.
+    NodeMesh m;
+    auto vertex = [&](double x, double y, std::uint32_t patch) {
+        m.positions.push_back({x, y, 0.0});
+        m.normals.push_back({0, 0, 1});
+        m.uvs.push_back({float(x / 10), float(y / 10)});
+        m.features.push_back(0);
+        m.semantics.push_back(SemanticClass::Roof);
+        m.patches.push_back(patch);
+        return std::uint32_t(m.positions.size() - 1);
+    };
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+            const std::uint32_t patch = i < 2 ? 0 : 1;
+            const double x0 = 2.5 * i, y0 = 2.5 * j, x1 = x0 + 2.5, y1 = y0 + 2.5;
+            const auto a = vertex(x0, y0, patch), b = vertex(x1, y0, patch), c = vertex(x1, y1, patch), d = vertex(x0, y1, patch);
+            m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+        }
+    m.patchTable = {MeshPatch{0, glm::vec3(1.0f)}, MeshPatch{1, glm::vec3(1.0f)}};
+    SimplifyOptions so;
+    so.targetTriangles = 2;
+    so.maxRelativeError = 1.0;
+    so.lockBorders = false;
+    so.perFeature = false;
+    const SimplifyResult r = simplifyMesh(m, so);
+    ASSERT_GE(r.mesh.triangleCount(), 1u);
+    ASSERT_LE(r.mesh.triangleCount(), 4u);
+    std::size_t flat = 0;
+    for (std::size_t t = 0; t < r.mesh.indices.size(); t += 3) {
+        const MeshPatch& p = r.mesh.patchTable[r.mesh.patches[r.mesh.indices[t]]];
+        double minX = 1e9, maxX = -1e9;
+        for (int k = 0; k < 3; ++k) {
+            const auto v = r.mesh.indices[t + std::size_t(k)];
+            EXPECT_EQ(r.mesh.patches[v], r.mesh.patches[r.mesh.indices[t]]) << "one appearance per triangle";
+            minX = std::min(minX, r.mesh.positions[v].x), maxX = std::max(maxX, r.mesh.positions[v].x);
+        }
+        if (minX < 5.0 && maxX > 5.0) {  // spans both surfaces
+            EXPECT_TRUE(p.flatMean) << "triangle " << t / 3;
+            EXPECT_GE(p.texture, 0) << "keeps its texture for the mean colour";
+        }
+        if (p.flatMean) ++flat;
+    }
+    EXPECT_GT(flat, 0u);
+}
+
+TEST(Simplify, SplitByFeatureKeepsEachFeaturesTrianglesAndPatches) {
+    // Two cubes: feature 0 on patch 0, feature 5 moved 20 m east on patch 1 of a 3-entry table. Each part
+    // holds exactly its cube (14 triangles, 14 distinct corners used) and maps its one local patch back.
+    NodeMesh a = slivered_cube();
+    NodeMesh b = slivered_cube();
+    for (auto& p : b.positions) p.x += 20.0;
+    b.features.assign(b.positions.size(), 5);
+    a.patchTable = {MeshPatch{}, MeshPatch{}, MeshPatch{}};
+    b.patchTable.clear();
+    b.patches.assign(b.positions.size(), 1);  // refers to a's table once appended (append renumbers by 3)
+    a.append(b);
+    for (std::size_t v = 0; v < a.vertexCount(); ++v)
+        if (a.features[v] == 5) a.patches[v] = 1;
+    const std::vector<FeaturePart> parts = splitByFeature(a);
+    ASSERT_EQ(parts.size(), 2u);
+    EXPECT_EQ(parts[0].feature, 0u);
+    EXPECT_EQ(parts[1].feature, 5u);
+    for (const auto& p : parts) {
+        EXPECT_EQ(p.mesh.triangleCount(), 14u);
+        EXPECT_EQ(boundaryEdgeCount(p.mesh), 0u);  // each part is its closed cube
+        ASSERT_EQ(p.globalPatch.size(), 1u);
+        ASSERT_EQ(p.mesh.patchTable.size(), 1u);
+    }
+    EXPECT_EQ(parts[0].globalPatch[0], 0u);
+    EXPECT_EQ(parts[1].globalPatch[0], 1u);
+    for (const auto& pos : parts[1].mesh.positions) EXPECT_GE(pos.x, 20.0);
+}

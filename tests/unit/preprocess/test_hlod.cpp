@@ -47,7 +47,7 @@ BuiltInfo buildFrom(const fs::path& city, const fs::path& roads, const fs::path&
         if (c->tree.nodes[n].children.empty()) info.leafNodes.push_back(int(n));
     info.clusterNodes = c->tree.nodes.size();
     for (const auto& l : rep->levels) {
-        info.levelNodes.push_back(l.nodes);
+        info.levelNodes.push_back(l.nodes + l.kdHalves);  // every node of the level, k-d halves included
         info.levelTriangles.push_back(l.triangles);
         EXPECT_LE(l.largestAtlasSide, 4096) << "level " << l.level;  // no atlas over the cap
     }

@@ -4,6 +4,7 @@
 #include "test_hlod_fixture.h"
 
 #include "ImageCompare.h"
+#include "citylod/core/Geodesy.h"
 #include "citylod/core/GltfSceneReader.h"
 #include "citylod/core/Tileset.h"
 
@@ -95,8 +96,9 @@ TEST(HlodTiles, TilesetRoundTripMatchesContent) {
             EXPECT_LE(scene->bounds.max[k], box.center[k] + box.halfAxes[k][k] + 1e-3) << i;
         }
     }
-    // The root transform translates to the model origin.
-    EXPECT_NEAR(tiles.nodes[tiles.root].transform[3][0], b.originX, 1e-6);
+    // The district names its CRS (UTM 33N), so the root transform places it on the globe: local (0, 0, 0)
+    // goes to an ECEF point on the WGS84 surface (Georeference.h; tests/unit/preprocess/test_georeference.cpp).
+    EXPECT_TRUE(nearEllipsoidSurface(glm::dvec3(tiles.nodes[tiles.root].transform[3])));
 }
 
 TEST(HlodTilesData, ZurichBuilds) {

@@ -7,8 +7,11 @@
 // empty, the material draws in its flat colour, and Scene::warnings names the image.
 // Node transforms are applied (in double) and glTF's y-up frame is turned into citylod's z-up frame
 // (x, y, z) -> (x, -z, y), the same convention 3D Tiles uses.
-// Unsupported: KHR_draco_mesh_compression and EXT_meshopt_compression (Error Unsupported); point and line
-// primitives are skipped with a warning.
+// Meshopt-compressed buffer views (EXT_meshopt_compression, KHR_meshopt_compression) are decoded with
+// meshoptimizer before any accessor is read (engine/src/core/GltfMeshopt.h says what is checked).
+// Draco (KHR_draco_mesh_compression) is decoded with libdraco only in builds with -DCITYLOD_DRACO=ON
+// (GltfDraco.h), else refused (Error Unsupported, "requires extension ..."). Point and line primitives are skipped with
+// a warning.
 
 #include "citylod/core/Result.h"
 #include "citylod/core/Scene.h"

@@ -34,6 +34,10 @@ struct MeshPrimitive {
     std::vector<std::uint32_t> indices;  // triangle list, every index < positions.size()
     int material = -1;                 // index into Scene::materials, -1 for the default material
     Box3 bounds;                       // absolute (origin already added)
+    // Empty or same size as positions: the SemanticClass of the surface each vertex belongs to (glTF
+    // attribute _SEMANTIC, written by citylod's tiles) and its feature id (_FEATURE_ID_0).
+    std::vector<std::uint8_t> semantics;
+    std::vector<std::uint32_t> featureIds;
     int sourceNode = -1;               // glTF node and mesh this primitive was instanced from (-1: none)
     int sourceMesh = -1;
 

@@ -101,6 +101,9 @@ struct TileTree {
     std::string assetVersion = "1.1";
     double geometricError = 0.0;           // the tileset's top-level geometricError
     std::vector<std::string> extensionsRequired;  // union over the root and external files, as read
+    // Maps the tileset frame (ECEF for a georeferenced tileset) to the frame worldTransform leads to.
+    // Identity as read; placeInLocalFrame sets it. Regions and S2 cells (always ECEF) go through it.
+    glm::dmat4 worldFromTileset{1.0};
 
     std::filesystem::path contentPath(std::uint32_t node) const { return baseDir / nodes[node].contentUri; }
 };
@@ -123,6 +126,15 @@ Result<TileTree> readTileset(const std::filesystem::path& tilesetJson, const Til
 Result<TileTree> parseTileset(std::string_view json, const std::string& name, const std::filesystem::path& baseDir,
                               const TilesetReadOptions& options = {});
 
+// Moves a geocentric tileset (CesiumJS's frame: ECEF metres, as citylod's georeferenced builds and most
+// foreign tilesets are) into a local east-north-up frame, so the runtime keeps its z-up metric world and
+// float vertices near zero. The frame's origin is the point the root transform maps (0, 0, 0) to when
+// that point lies near the WGS84 surface (citylod builds: the model origin), else the root bounding
+// volume's centre when that does (regions, S2, or ECEF boxes). Then every worldTransform is premultiplied
+// by the inverse ENU frame and worldFromTileset set to it. A local tileset (neither near the surface,
+// e.g. built with --frame local) is left as it is and false is returned.
+bool placeInLocalFrame(TileTree& tree);
+
 // Checks the tree (indices, finite numbers, geometricError >= 0) and writes it atomically.
 Result<void> writeTileset(const TileTree& tree, const std::filesystem::path& tilesetJson);
 // The JSON text writeTileset would write.
@@ -133,7 +145,8 @@ Result<std::string> tilesetToJson(const TileTree& tree);
 // the radius by the largest axis scale); regions and S2 cells are converted to WGS84 ECEF and bounded by
 // sampling (a 9x9 grid on both height surfaces, padded by the largest sample spacing so the bound is
 // conservative).
-Sphere worldBoundingSphere(const TileNode& node);
+// `worldFromTileset` (TileTree::worldFromTileset) places regions and S2 cells, which are ECEF.
+Sphere worldBoundingSphere(const TileNode& node, const glm::dmat4& worldFromTileset = glm::dmat4(1.0));
 // World-frame oriented box of a box volume (worldTransform applied); nullopt for spheres and regions.
 std::optional<OrientedBox> worldBoundingBox(const TileNode& node);
 // S2 cell token ("89c25", trailing zeros dropped) to cell id; nullopt when it is not a valid cell.

@@ -6,6 +6,9 @@
 // Rules, per frame (LodSelector::select):
 //  1. Culling. A node whose world bounding sphere, or (when it has one) world box, lies entirely outside
 //     one frustum plane is invisible: it is neither drawn nor loaded, and nothing below it is visited.
+//     Section planes (LodOptions::sectionPlanes, kept side n·x + d >= 0): a node whose sphere, or box,
+//     lies entirely on the cut side of one of them is culled the same way (counted in sectionCulled),
+//     since the renderer's clip distances would discard every fragment of it anyway.
 //  2. Distance d. ViewDepth (default): the depth of the sphere centre along the view direction, as in
 //     seed 002 eq. 7. SphereDistance: the distance from the eye to the sphere. Both clamped to >= near.
 //  3. Metric. ScreenPixels (default): the projected diameter of the bounding sphere,
@@ -83,6 +86,11 @@ struct LodOptions {
     std::uint32_t maxLoadsInFlight = 8;
     bool preloadAncestors = true;
     bool cull = true;
+    // Nodes of a higher level (LodNode::level) are always refined, so nothing coarser than this is drawn.
+    // The benchmark's baselines: 0 draws only leaves (full detail), 1 stops at the conflated groups.
+    std::uint16_t maxDrawLevel = 65535;
+    // Section planes (Section.h convention): nodes entirely on a cut side are culled (rule 1).
+    std::vector<Plane> sectionPlanes;
 };
 
 enum class LoadReason : std::uint8_t { Wanted, Fallback, Ancestor };
@@ -98,6 +106,7 @@ struct LodSelection {
     std::vector<std::uint32_t> draw;   // nodes to draw, each resident and with content
     std::vector<LoadRequest> loads;    // best first, at most maxLoadsInFlight - loadsInFlight
     std::uint32_t visited = 0, culled = 0, refined = 0, fallbacks = 0;
+    std::uint32_t sectionCulled = 0;   // of culled: by a section plane
     std::uint32_t loadCandidates = 0;  // requests before the in-flight bound was applied
     std::uint64_t triangles = 0;       // sum over draw
 };

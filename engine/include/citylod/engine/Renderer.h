@@ -9,6 +9,7 @@
 #include "citylod/core/Scene.h"
 #include "citylod/engine/Camera.h"
 #include "citylod/engine/Platform.h"
+#include "citylod/engine/Section.h"
 
 #include <memory>
 #include <optional>
@@ -24,6 +25,7 @@ struct RenderSettings {
     bool wireframe = false;
     bool cullBackFaces = true;  // per material: doubleSided materials are never culled
     bool textures = true;       // false draws every material in its flat colour
+    SectionState section;       // section planes clip every draw; caps come from drawSectionCaps
 };
 
 struct FrameStats {
@@ -31,6 +33,8 @@ struct FrameStats {
     std::optional<double> gpuMs;       // GPU time of an earlier frame, when its query has finished
     std::size_t triangles = 0;
     std::size_t draws = 0;
+    std::size_t sectionCaps = 0;          // planes that drew a cap this frame
+    std::size_t sectionOpenFeatures = 0;  // open features crossing a plane: cut without a cap
 };
 
 // Per-draw overrides (debug views). tint.rgb is a linear colour that replaces tint.a of the albedo
@@ -78,6 +82,10 @@ public:
     // become float), depth-tested, one colour (linear). For bounding-volume debug views. Call between
     // beginFrame and endFrame; the vertex buffer is reused across frames (it only grows).
     void drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color);
+    // Section caps (SectionCaps.h) for the planes of this frame's RenderSettings::section, over the given
+    // models (those drawn this frame; each is tested against each plane). Call after the models, before
+    // endFrame. Errors (an id target that cannot be created) are returned; the frame stays valid.
+    Result<void> drawSectionCaps(std::span<const GpuModel* const> models);
     FrameStats endFrame();
     // Waits for the GPU to finish and returns the GPU time of every frame still in flight, newest last.
     std::optional<double> finishAndCollectGpuTime();

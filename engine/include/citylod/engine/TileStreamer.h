@@ -52,7 +52,8 @@ public:
 // The decoder for a tile tree on disk: reads tree.contentPath(node) and decodes .glb / .gltf content
 // (external glTF resources resolve against the content's folder) into the world frame: glTF y-up ->
 // z-up (done by readGltfScene), then the tile's worldTransform (composed in double; positions stay
-// relative to a double origin). Other content types fail with Unsupported. The tree must outlive it.
+// relative to a double origin). Content is read by readTileContent (glTF, GLB, b3dm with RTC_CENTER);
+// other content types fail with Unsupported. The tree must outlive it.
 TileDecoder makeFileTileDecoder(const TileTree& tree);
 
 // Applies an affine transform to a scene in double: origins are transformed exactly, positions and

@@ -106,6 +106,9 @@ private:
     LodSelection selection_;
     TilesetFrameStats stats_;
     std::vector<glm::dvec3> lineScratch_;
+    std::vector<std::pair<double, std::uint32_t>> drawOrder_;  // (nearest sphere distance, node), reused
+    std::vector<const GpuModel*> drawnModels_;  // section caps input, reused
+    bool capErrorLogged_ = false;
 };
 
 // Reads the tileset (a tileset.json or a folder with one).

@@ -3,8 +3,9 @@
 //
 // Nodes are built bottom-up, level by level, TBB-parallel over the nodes of a level: mesh (Hlod.h), atlas
 // (Atlas.h), error (sampled Hausdorff against the node's leaves), GLB (TileWriter.h), each written atomically.
-// After each node a manifest (build-manifest.json: input/option fingerprint, per node the GLB's hash, size
-// and measured error) is rewritten atomically at most once a second and at the end. --resume recomputes the
+// After each node a line (GLB hash, size, measured error) is appended to build-journal.txt; at the end the
+// manifest (build-manifest.json: input/option fingerprint and every node's line) is written atomically and
+// the journal removed. --resume recomputes the
 // (cheap, deterministic) geometry but skips the atlas, error and GLB of every node whose GLB exists and
 // hashes to its manifest entry, so an interrupted build finishes with the same tileset.
 // tileset.json: REPLACE, box volumes in the model's local frame, geometricError (monotonic: parent >= child),
@@ -14,6 +15,7 @@
 #include "citylod/core/Result.h"
 #include "citylod/preprocess/Atlas.h"
 #include "citylod/preprocess/Clustering.h"
+#include "citylod/preprocess/Georeference.h"
 #include "citylod/preprocess/Hlod.h"
 #include "citylod/preprocess/Readers.h"
 
@@ -36,11 +38,15 @@ struct BuildOptions {
     bool resume = false;
     std::string fingerprint;     // identifies inputs + options; a resume with another one rebuilds all
     bool compareConflationModes = true;  // also run `remove` on level-1 nodes to report its boundary edges
+    TilesetFrame frame = TilesetFrame::Auto;  // root transform: ECEF when the CRS is known (Georeference.h)
 };
 
+// Per cluster level. A fan-out over the tree's limit is split into k-d halves at the parent's level; those
+// intermediate nodes are counted apart (kdHalves, kdTriangles), so `triangles` is what the level's cut draws.
 struct LevelStats {
     int level = 0;
     std::size_t nodes = 0, triangles = 0, bytes = 0, atlasTexels = 0;
+    std::size_t kdHalves = 0, kdTriangles = 0;
     double minError = 0.0, maxError = 0.0;
     int largestAtlasSide = 0;
 };

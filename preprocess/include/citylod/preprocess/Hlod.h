@@ -32,6 +32,9 @@ namespace citylod {
 struct MeshPatch {
     int texture = -1;            // index into CityModel::textures, -1: flat colour
     glm::vec3 color{0.8f};       // linear RGB, used when untextured or when the image is missing
+    // Drawn flat in the texture's mean colour: set where simplification joined corners of different source
+    // surfaces into one triangle, whose UVs then come from unrelated parametrisations (stretched garbage).
+    bool flatMean = false;
 };
 
 // An indexed triangle mesh with per-vertex attributes; every attribute vector has positions.size() entries.

@@ -31,7 +31,20 @@ struct SimplifyResult {
 SimplifyResult simplifyMesh(const NodeMesh& mesh, const SimplifyOptions& options);
 
 // The triangles of `mesh` whose first corner has the given feature, as their own compact mesh.
+// Copies the whole mesh: for all features at once use splitByFeature.
 NodeMesh extractFeature(const NodeMesh& mesh, std::uint32_t feature);
+
+// One feature's triangles as a compact mesh with its own small patch table; globalPatch[i] is the index in
+// the source mesh's patch table of the part's patch i.
+struct FeaturePart {
+    std::uint32_t feature = 0;
+    NodeMesh mesh;
+    std::vector<std::uint32_t> globalPatch;
+};
+
+// Every feature's part (ascending feature ids; a triangle belongs to its first corner's feature) in one
+// pass over the mesh: linear in its size, where extractFeature per feature is quadratic on a root node.
+std::vector<FeaturePart> splitByFeature(const NodeMesh& mesh);
 
 // Reorders triangles and vertices for the post-transform cache and vertex fetch (meshoptimizer); welds
 // vertices whose attributes are all equal.

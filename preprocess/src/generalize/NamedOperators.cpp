@@ -1,0 +1,164 @@
+// Named generalization operators for the HLOD build and the level policy parser (issue 6): the hook is
+// HlodOptions::operators (Hlod.h); `citylod build --operator level2=morphology,...` fills it from text.
+
+#include "citylod/preprocess/Generalize.h"
+#include "citylod/preprocess/Simplify.h"
+
+#include "generalize/CellBlockOperator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace citylod {
+namespace {
+
+Error policyError(const std::string& entry, const std::string& why) {
+    return makeError(ErrorCode::InvalidInput, "--operator: '" + entry + "': " + why);
+}
+
+Error specError(const std::string& spec, const std::string& why) {
+    return makeError(ErrorCode::InvalidInput, "operator '" + spec + "': " + why);
+}
+
+NodeMesh unionOf(const OperatorInput& in) {
+    NodeMesh merged;
+    for (const NodeMesh* c : in.children)
+        if (c) merged.append(*c);
+    return merged;
+}
+
+std::size_t childTriangles(const OperatorInput& in) {
+    std::size_t n = 0;
+    for (const NodeMesh* c : in.children)
+        if (c) n += c->triangleCount();
+    return n;
+}
+
+// QEM post-processing (seed 000 §5: closing, then QEM) when the generalized mesh is over the level's
+// budget: whole-mesh (a merged solid has no per-building pieces), welded by position. meshoptimizer's edge
+// collapses do not promise a manifold result (thin walls fold into non-manifold edges), so the result is
+// checked and, when it is not closed, QEM runs again with a doubled target, up to the unsimplified mesh.
+NodeMesh fitBudget(NodeMesh mesh, std::size_t budget, const HlodOptions& options) {
+    for (std::size_t target = std::max<std::size_t>(budget, 12); target < mesh.triangleCount(); target *= 2) {
+        SimplifyOptions so;
+        so.targetTriangles = target;
+        so.maxRelativeError = options.maxSimplifyError;
+        so.lockBorders = true;
+        so.perFeature = false;
+        NodeMesh simplified = simplifyMesh(mesh, so).mesh;
+        if (checkMesh(simplified).closedAndOriented()) {
+            mesh = std::move(simplified);
+            break;
+        }
+    }
+    optimizeForRendering(mesh);
+    return mesh;
+}
+
+} // namespace
+
+Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
+                                   const GeneralizeContext& context) {
+    const auto colon = spec.find(':');
+    const std::string name = spec.substr(0, colon);
+    const std::string parameter = colon == std::string::npos ? std::string() : spec.substr(colon + 1);
+    if (name == "conflate+qem") {
+        if (!parameter.empty()) return specError(spec, "conflate+qem takes no parameter");
+        return defaultOperator(options);
+    }
+    if (name == "morphology") {
+        double t = std::ldexp(1.0, std::max(0, level - 1));
+        if (!parameter.empty()) {
+            char* end = nullptr;
+            t = std::strtod(parameter.c_str(), &end);
+            if (end == parameter.c_str() || *end != '\0' || !(t > 0.0) || !std::isfinite(t))
+                return specError(spec, "morphology's t must be a positive number of metres, e.g. morphology:2");
+        }
+        Operator op;
+        std::ostringstream label;
+        label << "morphology:" << t;
+        op.name = label.str();
+        op.apply = [t, options](const OperatorInput& in) -> Result<NodeMesh> {
+            MorphologyOptions mo;
+            mo.t = t;
+            mo.gridStep = t / 2.0;  // E(t) two cells wide: 4x fewer cells and half the roof steps of t/4
+            mo.maxCells = 16u << 20;
+            auto closed = fastMorphology(unionOf(in), MorphologyOp::Close, mo);
+            if (!closed) return closed.error();
+            const auto budget = std::size_t(std::floor(options.budgetRatio * double(childTriangles(in))));
+            return fitBudget(std::move(*closed), budget, options);
+        };
+        return op;
+    }
+    if (name == "voxel") {
+        double t = std::ldexp(1.0, std::max(0, level - 1));
+        if (!parameter.empty()) {
+            char* end = nullptr;
+            t = std::strtod(parameter.c_str(), &end);
+            if (end == parameter.c_str() || *end != '\0' || !(t > 0.0) || !std::isfinite(t))
+                return specError(spec, "voxel's t must be a positive number of metres, e.g. voxel:4");
+        }
+        Operator op;
+        std::ostringstream label;
+        label << "voxel:" << t;
+        op.name = label.str();
+        op.apply = [t, options](const OperatorInput& in) -> Result<NodeMesh> {
+            VoxelGeneralizeOptions vo;
+            vo.t = t;
+            auto blob = voxelGeneralize(unionOf(in), vo);
+            if (!blob) return blob.error();
+            const auto budget = std::size_t(std::floor(options.budgetRatio * double(childTriangles(in))));
+            return fitBudget(std::move(*blob), budget, options);
+        };
+        return op;
+    }
+    if (name == "hull") {
+        if (!parameter.empty()) return specError(spec, "hull takes no parameter");
+        Operator op;
+        op.name = "hull";
+        op.apply = [](const OperatorInput& in) -> Result<NodeMesh> {
+            auto hulls = convexHulls(unionOf(in));
+            if (!hulls) return hulls.error();
+            optimizeForRendering(*hulls);
+            return std::move(*hulls);
+        };
+        return op;
+    }
+    if (name == "cellblock") {
+        if (!parameter.empty()) return specError(spec, "cellblock takes no parameter");
+        if (!context.clustering) return specError(spec, "cellblock needs the clustering (road cells and building facts)");
+        return generalize::cellBlockOperator(context, options);
+    }
+    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock)");
+}
+
+Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, const HlodOptions& options,
+                                                    const GeneralizeContext& context) {
+    std::map<int, Operator> ops;
+    std::size_t start = 0;
+    while (start <= policy.size()) {
+        const std::size_t comma = std::min(policy.find(',', start), policy.size());
+        const std::string entry = policy.substr(start, comma - start);
+        start = comma + 1;
+        if (entry.empty()) {
+            if (comma >= policy.size()) break;
+            return policyError(policy, "empty entry");
+        }
+        const auto eq = entry.find('=');
+        if (eq == std::string::npos) return policyError(entry, "expected levelN=operator");
+        std::string levelText = entry.substr(0, eq);
+        if (levelText.rfind("level", 0) == 0) levelText = levelText.substr(5);
+        char* end = nullptr;
+        const long level = std::strtol(levelText.c_str(), &end, 10);
+        if (levelText.empty() || *end != '\0' || level < 1 || level > 64)
+            return policyError(entry, "the level must be an integer >= 1 (level 0 are the buildings themselves)");
+        if (ops.count(int(level))) return policyError(entry, "level " + std::to_string(level) + " is given twice");
+        auto op = makeNamedOperator(entry.substr(eq + 1), int(level), options, context);
+        if (!op) return policyError(entry, op.error().message);
+        ops.emplace(int(level), std::move(*op));
+    }
+    return ops;
+}
+
+} // namespace citylod

@@ -1,0 +1,52 @@
+// End-to-end: `citylod build --operator` (issue 6) puts the named generalization operators on their levels
+// and refuses a bad policy with exit code 2 and a message naming the entry.
+
+#include "RunProcess.h"
+
+#include "ImageCompare.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace citylod::test;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path& inputDir() {
+    static const fs::path d = [] {
+        const fs::path p = fs::path(processScratchDir("e2e_generalize"));
+        fs::remove_all(p);
+        auto r = runProcess({citylodExe(), "generate", "-n", "40", "--interiors", "0", "--texture-size", "32", "--out", (p / "in").string()});
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        return p;
+    }();
+    return d;
+}
+} // namespace
+
+TEST(CliGeneralize, OperatorPolicyReachesTheTileset) {
+    const fs::path in = inputDir() / "in", out = inputDir() / "hull";
+    auto r = runProcess({citylodExe(), "build", (in / "city.json").string(), "--roads", (in / "roads.geojson").string(), "--out",
+                         out.string(), "--leaf-texels", "4096", "--operator", "level2=hull,level3=cellblock"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(out / "tileset.json");
+    std::stringstream text;
+    text << f.rdbuf();
+    // The tile writer records each node's operator in extras.citylod.operator; a 40-building district has
+    // level-2 and level-3 nodes, so both names appear (and the default's name stays on level 1).
+    EXPECT_NE(text.str().find("\"hull\""), std::string::npos);
+    EXPECT_NE(text.str().find("\"cellblock\""), std::string::npos);
+    EXPECT_NE(text.str().find("\"conflate+qem\""), std::string::npos);
+}
+
+TEST(CliGeneralize, BadPolicyIsBadInput) {
+    const fs::path in = inputDir() / "in";
+    auto r = runProcess({citylodExe(), "build", (in / "city.json").string(), "--out", (inputDir() / "bad").string(), "--operator",
+                         "level2=blur"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("--operator: 'level2=blur'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("unknown operator 'blur'"), std::string::npos) << r.err;
+}
