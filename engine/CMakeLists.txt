@@ -11,6 +11,7 @@ add_library(citylod_core
   src/core/TilesetWrite.cpp
   src/core/TilesetVolume.cpp
   src/core/TilesetS2.cpp
+  src/core/TilesetImplicit.cpp
   src/core/TilesetFrame.cpp
   src/core/Geodesy.cpp
   src/core/TileContent.cpp
@@ -24,14 +25,24 @@ target_link_libraries(citylod_core
   PUBLIC glm::glm spdlog::spdlog
   PRIVATE TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 target_compile_definitions(citylod_core PUBLIC GLM_FORCE_XYZW_ONLY)
-# Draco (KHR_draco_mesh_compression): GltfDraco.cpp decodes it with libdraco when CITYLOD_DRACO is ON.
-# Off by default: Debian's libdraco (1.5.5) bundles its own tinygltf (117 exported symbols, another
-# version and Model layout) that collides with libtinygltf at link time (a crash in ~Model was seen), so
-# Draco files are refused with "requires extension KHR_draco_mesh_compression" until that is isolated.
-option(CITYLOD_DRACO "Decode KHR_draco_mesh_compression with libdraco (see the note above)" OFF)
-if(CITYLOD_DRACO)
+# Draco (KHR_draco_mesh_compression): GltfDraco.cpp decodes it through citylod_draco, a shared library of
+# its own (src/core/DracoCodec.h says why): Debian's libdraco (1.5.5) bundles its own tinygltf (another
+# version and Model layout, >100 exported symbols) that collided with libtinygltf when libdraco.a was
+# linked into citylod_core (a crash in ~Model). citylod_draco links libdraco.a with every symbol local
+# (--exclude-libs,ALL, hidden visibility, a version script exporting citylod::dracocodec::* only); its
+# interface passes raw buffers, no tinygltf types. The ctest DracoCodecExportsOnlyItsInterface checks it.
+# OFF: Draco files are refused with "requires extension KHR_draco_mesh_compression".
+option(CITYLOD_USE_DRACO "Decode KHR_draco_mesh_compression with Debian's libdraco (libdraco-dev)" ON)
+if(CITYLOD_USE_DRACO)
   find_package(draco REQUIRED)
-  target_link_libraries(citylod_core PRIVATE draco::draco_static)
+  add_library(citylod_draco SHARED src/core/DracoCodec.cpp)
+  citylod_target(citylod_draco)
+  set_target_properties(citylod_draco PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                                                 LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/DracoCodec.map)
+  target_link_libraries(citylod_draco PRIVATE draco::draco_static)
+  target_link_options(citylod_draco PRIVATE -Wl,--exclude-libs,ALL -Wl,-z,defs
+                      -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/core/DracoCodec.map)
+  target_link_libraries(citylod_core PRIVATE citylod_draco)
   target_compile_definitions(citylod_core PRIVATE CITYLOD_HAVE_DRACO)
 endif()
 
@@ -49,8 +60,10 @@ add_library(citylod_engine
   src/platform/GlfwWindowPlatform.cpp
   src/render/Camera.cpp
   src/render/Renderer.cpp
+  src/render/PreparedModel.cpp
   src/render/Section.cpp
   src/render/SectionCaps.cpp
+  src/render/SectionPick.cpp
   src/render/Stats.cpp
   src/lod/ViewState.cpp
   src/lod/LodTree.cpp

@@ -28,12 +28,17 @@ citylod_test_suite(citylod_unit_tests LABEL unit
   SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
           unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp
-          unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_geodesy.cpp
-          unit/test_bench.cpp
+          unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_section_pick.cpp unit/test_geodesy.cpp
+          unit/test_bench.cpp unit/test_gltf_draco.cpp unit/test_tileset_implicit.cpp
   LIBS citylod::engine citylod::bench nlohmann_json::nlohmann_json)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
-if(CITYLOD_DRACO)  # engine/CMakeLists.txt: core decodes Draco (tests check it does), else refuses it by name
+if(CITYLOD_USE_DRACO)  # engine/CMakeLists.txt: core decodes Draco through citylod_draco, else refuses it by name
   target_compile_definitions(citylod_unit_tests PRIVATE CITYLOD_HAVE_DRACO)
+  target_link_libraries(citylod_unit_tests PRIVATE citylod_draco)  # test_gltf_draco.cpp encodes with it
+  add_test(NAME DracoCodecExportsOnlyItsInterface
+           COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:citylod_draco> -DNM=${CMAKE_NM}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/CheckDracoExports.cmake)
+  set_tests_properties(DracoCodecExportsOnlyItsInterface PROPERTIES LABELS unit)
 endif()
 
 # Preprocess unit tests: one file per room under tests/unit/preprocess/ (globbed, so rooms never collide).
@@ -67,11 +72,6 @@ if(TARGET citylod)
   citylod_test_suite(citylod_interop_tests LABEL e2e SOURCES e2e/test_cli_interop.cpp
           LIBS citylod::preprocess meshoptimizer::meshoptimizer)
   add_dependencies(citylod_interop_tests citylod)
-  if(CITYLOD_DRACO)  # the test encodes a Draco mesh (see engine/CMakeLists.txt)
-    find_package(draco REQUIRED)
-    target_link_libraries(citylod_interop_tests PRIVATE draco::draco_static)
-    target_compile_definitions(citylod_interop_tests PRIVATE CITYLOD_HAVE_DRACO)
-  endif()
   # CesiumJS in headless Chromium (label browser: a minute of software WebGL; not rerun in the sanitizer pass).
   citylod_test_suite(citylod_cesium_tests LABEL browser SOURCES e2e/test_cesium.cpp LIBS citylod::preprocess)
   target_compile_definitions(citylod_cesium_tests PRIVATE CITYLOD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

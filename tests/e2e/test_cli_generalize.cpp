@@ -50,3 +50,24 @@ TEST(CliGeneralize, BadPolicyIsBadInput) {
     EXPECT_NE(r.err.find("--operator: 'level2=blur'"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("unknown operator 'blur'"), std::string::npos) << r.err;
 }
+
+TEST(CliGeneralize, RoofOperatorAtLevelOneAndDrawnAtThatLevel) {
+    // `--operator level1=roof` names the level-1 nodes "roof:2" (g = 2^1 m); rendering with
+    // --max-draw-level 1 and a huge --tau then draws nothing above level 1 (every node at the coarsest level
+    // it may use), which is how docs/images/generalize-block-levels.png shows one block per level.
+    const fs::path in = inputDir() / "in", out = inputDir() / "roof";
+    auto r = runProcess({citylodExe(), "build", (in / "city.json").string(), "--roads", (in / "roads.geojson").string(), "--out",
+                         out.string(), "--leaf-texels", "4096", "--operator", "level1=roof"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(out / "tileset.json");
+    std::stringstream text;
+    text << f.rdbuf();
+    EXPECT_NE(text.str().find("\"roof:2\""), std::string::npos);
+    auto shot = runProcess({citylodExe(), "render", out.string(), "--max-draw-level", "1", "--tau", "100000", "--width", "160",
+                            "--height", "120", "-o", (inputDir() / "roof.png").string()},
+                           glContextOptions());
+    ASSERT_EQ(shot.exitCode, 0) << shot.err;
+    EXPECT_NE(shot.out.find("level 1:"), std::string::npos) << shot.out;
+    EXPECT_EQ(shot.out.find("level 2:"), std::string::npos) << shot.out;
+    EXPECT_EQ(shot.out.find("level 3:"), std::string::npos) << shot.out;
+}

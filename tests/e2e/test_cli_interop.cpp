@@ -1,6 +1,7 @@
 // End-to-end interoperability (issue #10): georeferenced builds (root transform to ECEF with PROJ,
 // `inspect` printing the origin, --frame local), foreign 3D Tiles in our runtime (the validator's valid*
-// tilesets, external tilesets, b3dm, formats we do not draw named clearly) and meshopt-compressed glTF.
+// tilesets, external tilesets, b3dm, cmpt, implicit tiling, formats we do not draw named clearly) and
+// meshopt- and Draco-compressed glTF.
 #include "ImageCompare.h"
 #include "RunProcess.h"
 #include "citylod/core/FileIo.h"
@@ -12,10 +13,6 @@
 
 #include <gtest/gtest.h>
 #include <meshoptimizer.h>
-#ifdef CITYLOD_HAVE_DRACO
-#include <draco/compression/encode.h>
-#include <draco/mesh/triangle_soup_mesh_builder.h>
-#endif
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -179,19 +176,42 @@ TEST(InteropForeign, ValidatorSamplesRender) {
             EXPECT_GE(drawn(r.out).second, 360) << r.out;
             EXPECT_NE(r.out.find(", 0 failed"), std::string::npos) << r.out;
         }
-        if (name == "validTilesetWithValidCmptWithGlbInfo.json")
-            EXPECT_NE(r.err.find("tile content is a composite (cmpt)"), std::string::npos) << r.err;
+        if (name == "validTilesetWithValidCmptWithGlbInfo.json") {
+            // A composite of a b3dm (drawn) and an i3dm (skipped, said once by name).
+            EXPECT_GT(drawn(r.out).second, 0) << r.out << r.err;
+            EXPECT_NE(r.out.find(", 0 failed"), std::string::npos) << r.out;
+            EXPECT_NE(r.err.find("cmpt inner tile 1 (byte "), std::string::npos) << r.err;
+            EXPECT_NE(r.err.find("is an instanced 3D model (i3dm), not drawn"), std::string::npos) << r.err;
+        }
         if (name == "validTilesetWithInvalidI3dm.json")
             EXPECT_NE(r.err.find("instanced 3D model (i3dm)"), std::string::npos) << r.err;
     }
     EXPECT_GT(rendered, 30);
 }
 
-TEST(InteropForeign, UnsupportedTilesetFeaturesAreNamed) {
-    CITYLOD_REQUIRE_SHARED_FILE(implicit, "conformance/3dtiles-validator/Samples/SparseImplicitQuadtree/tileset.json");
-    auto r = runCli({"render", implicit, "--out", (fs::path(processScratchDir("interop")) / "implicit.png").string()});
-    EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("/root/implicitTiling: implicit tiling is not supported"), std::string::npos) << r.err;
+TEST(InteropForeign, ImplicitTilingSamplesRender) {
+    // Implicit tiling is expanded when the tileset is read (TilesetImplicit.cpp); the samples draw. The
+    // quadtree's 32 GLB leaves are at level 5 with ADD refinement; a 0.5 px error bound refines to them.
+    CITYLOD_REQUIRE_SHARED_FILE(root, "conformance/3dtiles-validator/Samples");
+    const std::string out = (fs::path(processScratchDir("interop")) / "implicit.png").string();
+    auto r = runCli({"render", root + "/SparseImplicitQuadtree/tileset.json", "--metric", "sse", "--sse", "0.5", "--width", "96",
+                     "--height", "64", "--out", out},
+                    true);
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_GT(drawn(r.out).first, 1) << r.out;
+    EXPECT_GT(drawn(r.out).second, 0) << r.out;
+    EXPECT_NE(r.out.find(", 0 failed"), std::string::npos) << r.out;
+    // Region quadtree with b3dm content (one of its five files is absent from the sample: that tile
+    // alone may fail); it draws.
+    auto m = runCli({"render", root + "/ImplicitTileMetadata/tileset_1.1.json", "--metric", "sse", "--sse", "0.5", "--width",
+                     "96", "--height", "64", "--out", out},
+                    true);
+    ASSERT_EQ(m.exitCode, 0) << m.out << m.err;
+    EXPECT_GT(drawn(m.out).second, 0) << m.out;
+    // Still refused as a whole, with the reason: gzip-compressed tileset JSON.
+    auto g = runCli({"render", root + "/TilesetGzipped/tileset.json", "--out", out});
+    EXPECT_EQ(g.exitCode, 2);
+    EXPECT_NE(g.err.find("gzip-compressed tileset JSON is not supported"), std::string::npos) << g.err;
 }
 
 namespace {
@@ -331,73 +351,33 @@ TEST(InteropMeshopt, CorruptStreamIsAnErrorNamingTheBufferView) {
     EXPECT_NE(r.error().message.find("bad.glb: bufferView 1 EXT_meshopt_compression"), std::string::npos) << r.error().message;
 }
 
-#ifdef CITYLOD_HAVE_DRACO
-TEST(InteropDraco, CompressedGlbDecodes) {
-    // The grid compressed by libdraco's encoder (positions quantized to 16 bits over 10 m: 0.15 mm steps)
-    // in a KHR_draco_mesh_compression primitive whose accessors have no bufferView, as the spec says.
-    std::vector<glm::vec3> positions;
-    std::vector<std::uint16_t> indices;
-    grid(positions, indices);
-    draco::TriangleSoupMeshBuilder builder;
-    const int faces = int(indices.size() / 3);
-    builder.Start(faces);
-    const int pos = builder.AddAttribute(draco::GeometryAttribute::POSITION, 3, draco::DT_FLOAT32);
-    for (int f = 0; f < faces; ++f)
-        builder.SetAttributeValuesForFace(pos, draco::FaceIndex(f), &positions[indices[3 * f]], &positions[indices[3 * f + 1]],
-                                          &positions[indices[3 * f + 2]]);
-    std::unique_ptr<draco::Mesh> mesh = builder.Finalize();
-    ASSERT_TRUE(mesh);
-    draco::Encoder encoder;
-    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, 16);
-    draco::EncoderBuffer encoded;
-    ASSERT_TRUE(encoder.EncodeMeshToBuffer(*mesh, &encoded).ok());
-    std::vector<std::uint8_t> bin(encoded.data(), encoded.data() + encoded.size());
-    const std::size_t streamBytes = bin.size();
-    bin.resize((bin.size() + 3) / 4 * 4, 0);
-    nlohmann::json j;
-    j["asset"] = {{"version", "2.0"}};
-    j["buffers"] = {{{"byteLength", bin.size()}}};
-    j["bufferViews"] = {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", streamBytes}}};
-    j["accessors"] = {{{"componentType", 5126}, {"count", mesh->num_points()}, {"type", "VEC3"}, {"min", {0, 0, -10}},
-                       {"max", {10, 1.5, 0}}},
-                      {{"componentType", 5125}, {"count", faces * 3}, {"type", "SCALAR"}}};
-    j["meshes"] = {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1},
-                                     {"extensions", {{"KHR_draco_mesh_compression",
-                                                      {{"bufferView", 0},
-                                                       {"attributes", {{"POSITION", mesh->attribute(pos)->unique_id()}}}}}}}}}}}};
-    j["nodes"] = {{{"mesh", 0}}};
-    j["scenes"] = {{{"nodes", {0}}}};
-    j["scene"] = 0;
-    j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-    j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    const auto glb = assembleGlb(j, bin);
-    auto plain = readGltfSceneFromMemory(makeGlb(positions, indices, false), "plain.glb", {});
-    ASSERT_TRUE(plain.ok()) << plain.error().message;
-    auto decoded = readGltfSceneFromMemory(glb, "draco.glb", {});
-    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
-    EXPECT_EQ(decoded->triangleCount(), plain->triangleCount());
-    for (int k = 0; k < 3; ++k) {
-        EXPECT_NEAR(decoded->bounds.min[k], plain->bounds.min[k], 1e-3);
-        EXPECT_NEAR(decoded->bounds.max[k], plain->bounds.max[k], 1e-3);
-    }
-    // A truncated stream is an error naming the file (tinygltf or the Draco decoder reports it), not a crash.
-    j["bufferViews"][0]["byteLength"] = streamBytes / 3;
-    auto bad = readGltfSceneFromMemory(assembleGlb(j, bin), "bad.glb", {});
-    ASSERT_FALSE(bad.ok());
-    EXPECT_EQ(bad.error().code, ErrorCode::InvalidInput);
-    EXPECT_EQ(bad.error().message.rfind("bad.glb: ", 0), 0u) << bad.error().message;
+// Draco-compressed glTF in detail: tests/unit/test_gltf_draco.cpp (the unit suite, so it also runs under
+// ASan+UBSan). Here: a Draco file written by another tool, drawn by the CLI and streamed as tile content.
+TEST(InteropDraco, MilkTruckRendersAndStreamsAsTileContent) {
+    // Khronos' CesiumMilkTruck, Draco-compressed: 3624 triangles (test_gltf_reader.cpp says why).
+    CITYLOD_REQUIRE_SHARED_FILE(truck, "gltf/cesium-native-gltf/CesiumGltfReader/DracoCompressed/CesiumMilkTruck.gltf");
+    const fs::path dir = fs::path(processScratchDir("interop")) / "draco";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    auto model = runCli({"render", truck, "--width", "96", "--height", "64", "--out", (dir / "truck.png").string()}, true);
+    ASSERT_EQ(model.exitCode, 0) << model.err;
+    EXPECT_NE(model.out.find("3624 triangles"), std::string::npos) << model.out;
+    // One tile whose content is the .gltf (its 0.bin and texture beside it): the streamer decodes it.
+    const nlohmann::json tileset = {
+        {"asset", {{"version", "1.1"}}},
+        {"geometricError", 10},
+        {"root",
+         {{"boundingVolume", {{"sphere", {0, 0, 1, 5}}}},
+          {"geometricError", 0},
+          {"content", {{"uri", fs::relative(truck, dir).generic_string()}}}}}};
+    ASSERT_TRUE(writeFileAtomic(dir / "tileset.json", tileset.dump()).ok());
+    auto tiles = runCli({"render", (dir / "tileset.json").string(), "--width", "96", "--height", "64", "--out",
+                         (dir / "tiles.png").string()},
+                        true);
+    ASSERT_EQ(tiles.exitCode, 0) << tiles.err;
+    EXPECT_EQ(drawn(tiles.out).second, 3624) << tiles.out;
+    EXPECT_NE(tiles.out.find(", 0 failed"), std::string::npos) << tiles.out << tiles.err;
 }
-#else
-TEST(InteropDraco, RefusedWithTheExtensionNameWithoutLibdraco) {
-    // This build has no libdraco (Debian libdraco-dev): the message says which extension is missing.
-    const std::string json = R"({"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],
-                                 "extensionsRequired":["KHR_draco_mesh_compression"]})";
-    auto r = readGltfSceneFromMemory(std::span(reinterpret_cast<const std::uint8_t*>(json.data()), json.size()), "d.gltf", {});
-    ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.error().code, ErrorCode::Unsupported);
-    EXPECT_NE(r.error().message.find("requires extension KHR_draco_mesh_compression"), std::string::npos);
-}
-#endif
 
 TEST(InteropMeshopt, GltfpackDucksMatchTheUncompressedDuck) {
     // cesium-native's test data: the Khronos Duck and gltfpack outputs with positions, UVs and normals

@@ -2,13 +2,17 @@
 #include "ImageCompare.h"
 #include "RunProcess.h"
 #include "citylod/core/FileIo.h"
+#include "citylod/core/Image.h"
 
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <regex>
 
 using namespace citylod;
 using namespace citylod::test;
@@ -74,4 +78,182 @@ TEST(CliSection, RenderWithSectionPlaneAndBox) {
                         glContextOptions());
     ASSERT_EQ(b.exitCode, 0) << b.err;
     EXPECT_NE(b.out.find("section: 6 planes"), std::string::npos) << b.out;
+}
+
+namespace {
+// A small generated district where every building that can have interiors has them (storeys, rooms,
+// interior walls, slabs), built into a georeferenced tileset (the default --frame auto: ECEF root
+// transform, which the runtime places in east-north-up metres at the model's south-west base corner).
+const fs::path& interiorsTileset() {
+    static const fs::path dir = [] {
+        const fs::path d = processScratchDir("cli_section_interiors");
+        fs::remove_all(d);
+        auto g = runCitylod({"-q", "generate", "--buildings", "12", "--interiors", "12", "--seed", "4", "--texture-size",
+                             "32", "--out", (d / "city").string()});
+        EXPECT_EQ(g.exitCode, 0) << g.err;
+        auto b = runCitylod({"-q", "build", (d / "city" / "city.json").string(), "--roads",
+                             (d / "city" / "roads.geojson").string(), "--out", (d / "tiles").string()});
+        EXPECT_EQ(b.exitCode, 0) << b.err;
+        return d / "tiles";
+    }();
+    return dir;
+}
+
+// Pixels within 6 per channel of an sRGB colour.
+std::size_t countNear(const Image& img, int r, int g, int b) {
+    std::size_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            n += std::abs(p[0] - r) <= 6 && std::abs(p[1] - g) <= 6 && std::abs(p[2] - b) <= 6;
+        }
+    return n;
+}
+// The cap palette (capColor in Section.h, linear RGB) as the cap shader writes it (pow 1/2.2, unlit):
+// rooms (0.95, 0.72, 0.10) -> (249, 220, 90), building structure (0.62, 0.10, 0.08) -> (205, 90, 81).
+constexpr int kRoomCap[3] = {249, 220, 90}, kWallCap[3] = {205, 90, 81};
+} // namespace
+
+// A tileset with interiors cut open: a horizontal plane 4.5 m above the model's base (--section-origin
+// center: relative to the model, so the test does not depend on where the generator puts buildings) shows
+// room caps (yellow) and wall/slab caps (red) in the leaf tiles (--tau 1 draws leaves only: they carry
+// the interiors, one feature id per volume); the same view without a section shows neither colour, so the
+// colours come from the caps. In world terms (the default origin) a plane written for the model's middle
+// can miss it: the world origin is the tileset's south-west base corner, so y >= -500 keeps everything,
+// and the run says so and points at --section-origin center (the "no cut" a user met with plane:1,0,0,0).
+TEST(CliSection, CutOpenTilesetWithInteriorsShowsRoomAndWallCaps) {
+    const fs::path& tiles = interiorsTileset();
+    ASSERT_TRUE(fs::exists(tiles / "tileset.json"));
+    const fs::path dir = processScratchDir("cli_section_street");
+    fs::create_directories(dir);
+    const auto render = [&](std::vector<std::string> extra, const std::string& name) {
+        std::vector<std::string> a = {"render", tiles.string(), "--no-textures", "--no-hatch", "--tau", "1", "--width",
+                                      "480", "--height", "360", "-o", (dir / name).string()};
+        a.insert(a.end(), extra.begin(), extra.end());
+        return runCitylod(a, glContextOptions());
+    };
+    auto cut = render({"--section", "plane:0,0,-1,4.5", "--section-origin", "center"}, "cut.png");
+    ASSERT_EQ(cut.exitCode, 0) << cut.err;
+    EXPECT_NE(cut.out.find("crosses the model's bounds"), std::string::npos) << cut.out;
+    auto plain = render({}, "plain.png");
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    auto world = render({"--section", "plane:0,1,0,500"}, "world.png");
+    ASSERT_EQ(world.exitCode, 0) << world.err;
+    EXPECT_NE(world.out.find("keeps all of the model"), std::string::npos) << world.out;
+    EXPECT_NE(world.err.find("--section-origin center"), std::string::npos) << "the warning says what to do: " << world.err;
+
+    auto a = loadImage(dir / "cut.png", 4), b = loadImage(dir / "plain.png", 4);
+    ASSERT_TRUE(a.ok() && b.ok());
+    const std::size_t rooms = countNear(*a, kRoomCap[0], kRoomCap[1], kRoomCap[2]);
+    const std::size_t walls = countNear(*a, kWallCap[0], kWallCap[1], kWallCap[2]);
+    std::printf("cut: %zu room-cap pixels, %zu wall-cap pixels; plain: %zu, %zu\n", rooms, walls,
+                countNear(*b, kRoomCap[0], kRoomCap[1], kRoomCap[2]), countNear(*b, kWallCap[0], kWallCap[1], kWallCap[2]));
+    EXPECT_GT(rooms, 200u) << "rooms cut open (yellow caps)";
+    EXPECT_GT(walls, 100u) << "walls, slabs and buildings without interiors cut (red caps)";
+    EXPECT_LT(countNear(*b, kRoomCap[0], kRoomCap[1], kRoomCap[2]), 20u) << "no cap colours without a section";
+    EXPECT_LT(countNear(*b, kWallCap[0], kWallCap[1], kWallCap[2]), 20u);
+}
+
+TEST(CliSection, BadSectionOriginIsBadInput) {
+    expectBadInput(runCitylod({"render", "builtin:boxes", "--section", "plane:1,0,0,0", "--section-origin", "middle", "-o",
+                               "x.png"}),
+                   "--section-origin");
+}
+
+// Per-volume feature ids end to end: `citylod section` on the built tileset finds as many volumetric
+// features as on the city file it was built from (each room, wall element and slab its own solid in the
+// leaf tiles; with one id per building, touching volumes weld into one), and a floor-plan cut 4.5 m above
+// the base gives the same room area (within the grid scale factor and curvature of the georeferenced
+// frame, well under 1 %). A .json city file is read as a city model, not as a tileset.
+TEST(CliSection, TilesetProfileHasTheCityModelsVolumes) {
+    const fs::path& tiles = interiorsTileset();
+    const fs::path city = tiles.parent_path() / "city" / "city.json";
+    const fs::path dir = processScratchDir("cli_section_volumes");
+    fs::create_directories(dir);
+    const auto profile = [&](const fs::path& input, const std::string& name, std::size_t& features) {
+        auto r = runCitylod({"section", input.string(), "--plane", "0,0,-1,4.5", "--origin", "center", "-o",
+                             (dir / name).string()});
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        std::smatch m;
+        EXPECT_TRUE(std::regex_search(r.out, m, std::regex(R"((\d+) volumetric features)"))) << r.out;
+        features = m.size() > 1 ? std::stoul(m[1]) : 0;
+        auto bytes = readFileBytes(dir / name);
+        EXPECT_TRUE(bytes.ok());
+        double rooms = 0.0;
+        if (!bytes) return rooms;
+        const auto doc = nlohmann::json::parse(bytes->begin(), bytes->end());
+        for (const auto& f : doc["features"])
+            if (f["geometry"]["type"] == "Polygon" && f["properties"]["class"] == "room") rooms += f["properties"]["area"].get<double>();
+        return rooms;
+    };
+    std::size_t fromCity = 0, fromTiles = 0;
+    const double cityRooms = profile(city, "city.geojson", fromCity);
+    const double tileRooms = profile(tiles, "tiles.geojson", fromTiles);
+    EXPECT_GT(fromCity, 12u) << "buildings plus their rooms, walls and slabs";
+    EXPECT_EQ(fromTiles, fromCity);
+    EXPECT_GT(cityRooms, 50.0);
+    EXPECT_NEAR(tileRooms, cityRooms, 0.01 * cityRooms);
+}
+
+namespace {
+// Drives `citylod view builtin:boxes` under Xvfb with xdotool (XTEST events, as a user's): X turns the
+// section on (one plane x >= centre), then with mode "drag" Ctrl + left drag from the window centre 20
+// pixels to the right, then P writes the screenshot and Esc quits. Sleeps leave the viewer time to see
+// each event (events queue in the X server, so a slow frame delays but does not lose them).
+const char* kDriveViewer = R"(#!/bin/bash
+"$1" view builtin:boxes --width 400 --height 300 --screenshot "$2" &
+pid=$!
+wid=$(xdotool search --sync --onlyvisible --name citylod | head -1)
+sleep 1
+xdotool mousemove --window "$wid" 200 150; sleep 0.3
+xdotool key x; sleep 0.5
+if [ "$3" = drag ]; then
+  xdotool keydown ctrl; sleep 0.2; xdotool mousedown 1; sleep 0.5
+  for x in 205 210 215 220; do xdotool mousemove --window "$wid" $x 150; sleep 0.2; done
+  sleep 0.3; xdotool mouseup 1; sleep 0.2; xdotool keyup ctrl; sleep 0.3
+fi
+xdotool key p; sleep 1
+xdotool key Escape
+wait $pid
+)";
+
+// Pixels that are not the sky (the top-left corner's colour).
+std::size_t modelPixels(const Image& img) {
+    const std::uint8_t* sky = img.at(0, 0);
+    std::size_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            n += std::abs(p[0] - sky[0]) + std::abs(p[1] - sky[1]) + std::abs(p[2] - sky[2]) > 24;
+        }
+    return n;
+}
+} // namespace
+
+// The viewer's mouse handle: Ctrl + drag to the right grabs the section plane under the cursor (through
+// the model's centre, normal +x, seen from the south-west) and moves it along +x, so more of the model is
+// cut away than with the plane where X put it, and the screenshot shows fewer model pixels.
+TEST(CliSection, ViewerCtrlDragMovesTheSectionPlane) {
+    if (!fs::exists("/usr/bin/xvfb-run")) GTEST_SKIP() << "xvfb-run not installed (apt-get install xvfb xauth)";
+    if (!fs::exists("/usr/bin/xdotool")) GTEST_SKIP() << "xdotool not installed (apt-get install xdotool)";
+    const fs::path dir = processScratchDir("cli_section_viewer");
+    fs::create_directories(dir);
+    const fs::path script = dir / "drive.sh";
+    ASSERT_TRUE(writeFileAtomic(script, std::string(kDriveViewer)).ok());
+    const auto shoot = [&](const std::string& mode) {
+        const fs::path shot = dir / ("view-" + mode + ".png");
+        fs::remove(shot);
+        auto r = runProcess({"/usr/bin/xvfb-run", "-a", "-s", "-screen 0 800x600x24", "/bin/bash", script.string(),
+                             citylodExe(), shot.string(), mode},
+                            glContextOptions(120));
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        auto img = loadImage(shot, 4);
+        EXPECT_TRUE(img.ok()) << shot << "\n" << r.err;
+        return img.ok() ? modelPixels(*img) : std::size_t(0);
+    };
+    const std::size_t cut = shoot("section"), dragged = shoot("drag");
+    std::printf("model pixels: section %zu, after Ctrl+drag %zu\n", cut, dragged);
+    EXPECT_GT(cut, 2000u);
+    EXPECT_LT(double(dragged), 0.9 * double(cut)) << "the drag moved the plane along +x, cutting more away";
+    EXPECT_GT(dragged, 200u) << "a 20-pixel drag moves the plane a few metres, not past the model";
 }

@@ -4,6 +4,7 @@
 #include "gl/Program.h"
 #include "gl/Texture.h"
 #include "gl/TimerQuery.h"
+#include "render/GpuModelImpl.h"
 
 #include <gtest/gtest.h>
 
@@ -48,6 +49,41 @@ TEST(GlObjects, TextureHasAFullMipChain) {
     GLint w = 0;
     glGetTextureLevelParameteriv(t.id(), 6, GL_TEXTURE_WIDTH, &w);
     EXPECT_EQ(w, 1);
+}
+
+TEST(GlObjects, CpuMipChainAveragesInLinearLight) {
+    // No GL needed: the chain a streaming worker builds. A 4x2 RGB image with black and white columns
+    // alternating: level 1 (2x1) averages one black and one white texel per 2x2 block. In linear light
+    // that is 0.5, which sRGB-encodes to 188 (a gamma-naive average would give 128, too dark), and
+    // alpha (255 everywhere) stays 255. Level 2 is 1x1 (max(1, floor(size / 2))), and the chain ends there.
+    Image img = makeImage(4, 2, 3, 0);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 1; x < 4; x += 2) img.at(x, y)[0] = img.at(x, y)[1] = img.at(x, y)[2] = 255;
+    const std::vector<Image> chain = srgbMipChain(img);
+    ASSERT_EQ(chain.size(), 3u);
+    EXPECT_EQ(chain[0].channels, 4);
+    EXPECT_EQ(chain[0].at(1, 0)[0], 255);
+    EXPECT_EQ(chain[0].at(1, 0)[3], 255);
+    EXPECT_EQ(chain[1].width, 2);
+    EXPECT_EQ(chain[1].height, 1);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(chain[1].at(0, 0)[c], 188, 1);
+    EXPECT_EQ(chain[1].at(1, 0)[3], 255);
+    EXPECT_EQ(chain[2].width, 1);
+    EXPECT_EQ(chain[2].height, 1);
+    EXPECT_NEAR(chain[2].at(0, 0)[0], 188, 1);
+    EXPECT_TRUE(srgbMipChain(Image{}).empty());
+}
+
+TEST(GlObjects, TextureFromCpuLevelsHoldsThem) {
+    CITYLOD_REQUIRE_GL();
+    Image img = makeImage(8, 4, 4, 200);
+    const std::vector<Image> chain = srgbMipChain(img);
+    auto t = gl::Texture::fromLevels(chain);
+    ASSERT_NE(t.id(), 0u);
+    EXPECT_EQ(t.levels(), 4);  // 8x4, 4x2, 2x1, 1x1
+    std::array<std::uint8_t, 4> texel{};
+    glGetTextureImage(t.id(), 3, GL_RGBA, GL_UNSIGNED_BYTE, sizeof texel, texel.data());
+    EXPECT_NEAR(texel[0], 200, 1);  // a constant image stays constant down the chain
 }
 
 TEST(GlObjects, ShaderCompileErrorNamesFileAndLine) {

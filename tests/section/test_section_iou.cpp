@@ -9,6 +9,9 @@
 #include "citylod/preprocess/Generate.h"
 #include "citylod/preprocess/Readers.h"
 #include "citylod/preprocess/SectionProfile.h"
+#include "citylod/preprocess/Simplify.h"
+#include "citylod/preprocess/TileWriter.h"
+#include "citylod/core/GltfSceneReader.h"
 #include "gl/Framebuffer.h"
 
 #include <gtest/gtest.h>
@@ -106,9 +109,12 @@ struct Agreement {
     std::size_t cpuPixels = 0;
 };
 
-Agreement compare(const CityModel& model, const ProfilePlane& plane, const std::string& name) {
+// `drawn`: the scene the GPU draws (default: sceneOf(model)); its feature ids must number the volumes in
+// sectionSolids(model) order, as a leaf tile's do (assignTileFeatures).
+Agreement compare(const CityModel& model, const ProfilePlane& plane, const std::string& name,
+                  const Scene* drawn = nullptr) {
     Agreement a;
-    const Scene scene = sceneOf(model);
+    const Scene scene = drawn ? *drawn : sceneOf(model);
     const std::vector<SectionSolid> solids = sectionSolids(model);
     const SectionProfile profile = sectionProfile(solids, plane);
 
@@ -116,7 +122,9 @@ Agreement compare(const CityModel& model, const ProfilePlane& plane, const std::
     // Features the GPU can cap: closed ones. Their CPU polygons are the reference.
     std::vector<char> capable(solids.size(), 0);
     for (std::size_t p = 0; p < scene.primitives.size(); ++p)
-        if (!closed.capable[p].empty() && closed.capable[p][0]) capable[scene.primitives[p].featureIds[0]] = 1;
+        for (std::size_t v = 0; v < closed.capable[p].size() && v < scene.primitives[p].featureIds.size(); ++v)
+            if (closed.capable[p][v] && scene.primitives[p].featureIds[v] < capable.size())
+                capable[scene.primitives[p].featureIds[v]] = 1;
 
     const Camera cam = cameraFacing(plane, scene.bounds);
     std::vector<int> cpu(std::size_t(kW * kH), -1);
@@ -246,6 +254,58 @@ TEST(SectionIou, GeneratedInteriorsAxisAndObliquePlanes) {
     for (const ProfilePlane& p : planes) {
         const Agreement a = compare(one, p, "iou_generated_" + std::to_string(k++));
         std::printf("generated plane %d: IoU %.4f, class agreement %.4f over %zu CPU pixels\n", k, a.iou, a.classMatch, a.cpuPixels);
+        ASSERT_GT(a.cpuPixels, 2000u) << "plane " << k;
+        EXPECT_GE(a.iou, 0.98) << "plane " << k;
+        EXPECT_GE(a.classMatch, 0.98) << "plane " << k;
+    }
+}
+
+// The same check on the leaf tile `citylod build` writes for the building (buildingMesh, render
+// optimisation, per-volume feature ids and the GLB round trip the runtime reads): caps from a tileset
+// give each room, wall element and slab its class colour where the CPU profile of the model puts it.
+TEST(SectionIou, GeneratedInteriorsFromTheLeafTile) {
+    CITYLOD_REQUIRE_GL();
+    const fs::path dir = citylod::test::processScratchDir("section_iou_tile");
+    fs::remove_all(dir);
+    gen::GenerateConfig g;
+    g.buildings = 12;
+    g.interiors = 12;
+    g.textureSize = 16;
+    g.seed = 4;
+    ASSERT_TRUE(gen::generateDistrict(g, dir).ok());
+    auto all = readCityModel(dir / "city.json");
+    ASSERT_TRUE(all.ok()) << all.error().message;
+    std::size_t best = 0, rooms = 0;
+    for (std::size_t i = 0; i < all->buildings.size(); ++i) {
+        std::size_t r = 0;
+        for (const Volume& v : all->buildings[i].volumes) r += v.kind == VolumeKind::Room;
+        if (r > rooms) rooms = r, best = i;
+    }
+    ASSERT_GT(rooms, 0u);
+    CityModel one;
+    one.buildings = {all->buildings[best]};
+    closeOpenVolumes(one);  // as citylod build does before meshing
+    NodeMesh mesh = buildingMesh(one, 0);
+    optimizeForRendering(mesh);
+    GlbContent content;
+    content.mesh = &mesh;
+    content.atlasUvs.assign(mesh.vertexCount(), glm::vec2(0.0f));
+    content.center = mesh.bounds().center();
+    content.name = "leaf";
+    ASSERT_TRUE(assignTileFeatures(mesh, one, {0}, true, content).ok());
+    auto glb = encodeGlb(content);
+    ASSERT_TRUE(glb.ok()) << glb.error().message;
+    auto tile = readGltfSceneFromMemory(*glb, "leaf.glb", {});
+    ASSERT_TRUE(tile.ok()) << tile.error().message;
+    EXPECT_EQ(closedFeatureVertices(*tile).openFeatures, 0u) << "every volume of the tile is closed on its own";
+    const glm::dvec3 c = one.bounds().center();
+    const ProfilePlane planes[] = {unitPlane({1, 0, 0}, c), unitPlane({0, 0, -1}, c + glm::dvec3(0, 0, 1.3)),
+                                   unitPlane({1, 0.4, 0.2}, c)};
+    int k = 0;
+    for (const ProfilePlane& p : planes) {
+        const Agreement a = compare(one, p, "iou_tile_" + std::to_string(k++), &*tile);
+        std::printf("leaf tile plane %d: IoU %.4f, class agreement %.4f over %zu CPU pixels\n", k, a.iou, a.classMatch,
+                    a.cpuPixels);
         ASSERT_GT(a.cpuPixels, 2000u) << "plane " << k;
         EXPECT_GE(a.iou, 0.98) << "plane " << k;
         EXPECT_GE(a.classMatch, 0.98) << "plane " << k;

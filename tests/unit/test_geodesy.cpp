@@ -188,13 +188,97 @@ TEST(TileContent, BadB3dmAndOtherFormatsAreNamed) {
         {b3dm(R"({"RTC_CENTER":[1,2]})", glb), "RTC_CENTER: expected 3 numbers", ErrorCode::InvalidInput},
         {b3dm(R"({"RTC_CENTER":{"byteOffset":4}})", glb), "exceeds the feature table binary", ErrorCode::InvalidInput},
         {[&] { auto x = b; std::memcpy(x.data(), "pnts", 4); return x; }(), "a point cloud (pnts)", ErrorCode::Unsupported},
-        {[&] { auto x = b; std::memcpy(x.data(), "cmpt", 4); return x; }(), "a composite (cmpt)", ErrorCode::Unsupported},
-        {std::vector<std::uint8_t>{'P', 'K', 3, 4, 0}, "not a glTF, GLB or b3dm tile", ErrorCode::InvalidInput},
+        // As a composite, its bytes 16.. are read as inner tile headers: the first claims byteLength 0.
+        {[&] { auto x = b; std::memcpy(x.data(), "cmpt", 4); return x; }(), "cmpt inner tile 0 (byte 16): byteLength 0",
+         ErrorCode::InvalidInput},
+        {std::vector<std::uint8_t>{'P', 'K', 3, 4, 0}, "not a glTF, GLB, b3dm or cmpt tile", ErrorCode::InvalidInput},
     };
     for (const auto& c : cases) {
         auto r = readTileContent(c.bytes, "t.b3dm", {});
         ASSERT_FALSE(r.ok()) << c.message;
         EXPECT_EQ(r.error().code, c.code) << r.error().message;
+        EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
+    }
+}
+
+namespace {
+// A composite (cmpt) of the given inner tiles: 16-byte header, then the tiles as they are.
+std::vector<std::uint8_t> cmpt(const std::vector<std::vector<std::uint8_t>>& tiles) {
+    std::size_t size = 16;
+    for (const auto& t : tiles) size += t.size();
+    std::vector<std::uint8_t> out(size);
+    const std::uint32_t h[4] = {0, 1, std::uint32_t(size), std::uint32_t(tiles.size())};
+    std::memcpy(out.data(), h, 16);
+    std::memcpy(out.data(), "cmpt", 4);
+    std::size_t at = 16;
+    for (const auto& t : tiles) {
+        std::memcpy(out.data() + at, t.data(), t.size());
+        at += t.size();
+    }
+    return out;
+}
+
+// A 28-byte tile header of another format (its body is never read).
+std::vector<std::uint8_t> otherTile(const char* magic) {
+    std::vector<std::uint8_t> t(32, 0);
+    const std::uint32_t h[3] = {0, 1, 32};
+    std::memcpy(t.data(), h, 12);
+    std::memcpy(t.data(), magic, 4);
+    return t;
+}
+} // namespace
+
+TEST(TileContent, CmptMergesItsB3dmAndGlbTilesAndNamesWhatItSkips) {
+    const auto glb = triangleGlb();
+    auto plain = readTileContent(glb, "t.glb", {});
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    const auto moved = b3dm(R"({"RTC_CENTER":[100,0,0]})", glb);
+    // b3dm (moved 100 m east) + GLB + a nested composite holding the GLB: three triangles, the union of
+    // the plain triangle's bounds and the moved one's, nothing skipped.
+    auto all = readTileContent(cmpt({moved, glb, cmpt({glb})}), "c.cmpt", {});
+    ASSERT_TRUE(all.ok()) << all.error().message;
+    EXPECT_EQ(all->triangleCount(), 3 * plain->triangleCount());
+    expectNear(all->bounds.min, plain->bounds.min, 1e-9);
+    expectNear(all->bounds.max, plain->bounds.max + glm::dvec3(100, 0, 0), 1e-9);
+    EXPECT_TRUE(all->warnings.empty());
+    // An inner point cloud is skipped with a warning naming it; the b3dm is still drawn.
+    auto mixed = readTileContent(cmpt({moved, otherTile("pnts")}), "m.cmpt", {});
+    ASSERT_TRUE(mixed.ok()) << mixed.error().message;
+    EXPECT_EQ(mixed->triangleCount(), plain->triangleCount());
+    ASSERT_EQ(mixed->warnings.size(), 1u);
+    EXPECT_NE(mixed->warnings[0].find("m.cmpt: cmpt inner tile 1 (byte " + std::to_string(16 + moved.size()) +
+                                      ") is a point cloud (pnts), not drawn"),
+              std::string::npos)
+        << mixed->warnings[0];
+    // Nothing drawable: the tile fails, Unsupported, naming every inner format.
+    auto none = readTileContent(cmpt({otherTile("i3dm"), otherTile("pnts")}), "n.cmpt", {});
+    ASSERT_FALSE(none.ok());
+    EXPECT_EQ(none.error().code, ErrorCode::Unsupported);
+    for (const char* part : {"n.cmpt: tile content is a composite (cmpt) with nothing citylod draws",
+                             "inner tile 0 (byte 16) is an instanced 3D model (i3dm)", "inner tile 1 (byte 48) is a point cloud (pnts)"})
+        EXPECT_NE(none.error().message.find(part), std::string::npos) << none.error().message;
+    // Broken composites are InvalidInput naming the place: a tile count beyond the bytes, an inner
+    // byteLength beyond the composite, a broken inner b3dm; a composite nested 9 deep is refused.
+    auto counted = cmpt({glb});
+    counted[12] = 2;
+    auto shortInner = cmpt({glb});
+    shortInner[16 + 11] = 0x7F;  // the inner GLB claims about 2 GB
+    std::vector<std::uint8_t> deep = glb;
+    for (int i = 0; i < 9; ++i) deep = cmpt({deep});
+    const struct {
+        std::vector<std::uint8_t> bytes;
+        const char* message;
+    } cases[] = {
+        {counted, "b.cmpt: cmpt inner tile 1 (byte "},
+        {shortInner, "b.cmpt: cmpt inner tile 0 (byte 16): byteLength"},
+        {cmpt({std::vector<std::uint8_t>(moved.begin(), moved.begin() + 20)}), "cmpt inner tile 0 (byte 16)"},
+        {std::vector<std::uint8_t>(counted.begin(), counted.begin() + 10), "b.cmpt: cmpt header: truncated"},
+        {deep, "composites nested deeper than 8 levels"},
+    };
+    for (const auto& c : cases) {
+        auto r = readTileContent(c.bytes, "b.cmpt", {});
+        ASSERT_FALSE(r.ok()) << c.message;
+        EXPECT_EQ(r.error().code, ErrorCode::InvalidInput) << r.error().message;
         EXPECT_NE(r.error().message.find(c.message), std::string::npos) << r.error().message;
     }
 }

@@ -39,6 +39,43 @@ TEST(SectionParse, BadTextIsRefusedWithTheReason) {
     EXPECT_NE(d.error().message.find("min y"), std::string::npos) << d.error().message;
 }
 
+TEST(SectionOrigin, PlanesRelativeToTheModelCentreMoveIntoWorldTerms) {
+    // A model from (100, 200, 10) to (140, 260, 40): "center" is (120, 230) at its bottom z = 10.
+    Box3 bounds;
+    bounds.extend({100, 200, 10});
+    bounds.extend({140, 260, 40});
+    auto c = parseSectionOrigin("center", bounds);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    EXPECT_EQ(*c, glm::dvec3(120, 230, 10));
+    // x >= 0 relative to the centre is x >= 120 in the world: the point (120, *, *) lies on it.
+    const Plane p = planeFromOrigin(Plane{{1, 0, 0}, 0.0}, *c);
+    EXPECT_DOUBLE_EQ(p.signedDistance({120, 0, 0}), 0.0);
+    EXPECT_DOUBLE_EQ(p.signedDistance({125, 0, 0}), 5.0);
+    // Keep the lowest 4 m: -z + 4 >= 0 relative to the base is z <= 14 in the world.
+    const Plane h = planeFromOrigin(Plane{{0, 0, -1}, 4.0}, *c);
+    EXPECT_DOUBLE_EQ(h.signedDistance({0, 0, 14}), 0.0);
+    EXPECT_GT(h.signedDistance({0, 0, 12}), 0.0);
+    EXPECT_EQ(classify(h, bounds), PlaneSide::Crossing);
+    // The world origin is the identity, and a point is read as x,y,z.
+    auto w = parseSectionOrigin("world", bounds);
+    ASSERT_TRUE(w.ok());
+    EXPECT_EQ(*w, glm::dvec3(0.0));
+    auto q = parseSectionOrigin("1.5,-2,3", bounds);
+    ASSERT_TRUE(q.ok());
+    EXPECT_EQ(*q, glm::dvec3(1.5, -2, 3));
+    EXPECT_EQ(classify(Plane{{1, 0, 0}, 0.0}, bounds), PlaneSide::Kept) << "x >= 0 in world terms keeps all of it";
+}
+
+TEST(SectionOrigin, BadTextAndEmptyBoundsAreRefused) {
+    auto a = parseSectionOrigin("middle", Box3{});
+    ASSERT_FALSE(a.ok());
+    EXPECT_NE(a.error().message.find("'middle'"), std::string::npos) << a.error().message;
+    EXPECT_FALSE(parseSectionOrigin("1,2", Box3{}).ok());
+    auto e = parseSectionOrigin("center", Box3{});
+    ASSERT_FALSE(e.ok());
+    EXPECT_NE(e.error().message.find("no bounds"), std::string::npos) << e.error().message;
+}
+
 TEST(SectionBox, SixInwardPlanesKeepExactlyTheInside) {
     auto box = parseSectionBox("box:-1,-2,-3,4,5,6");
     ASSERT_TRUE(box.ok());

@@ -363,3 +363,50 @@ TEST(FlyThrough, StaysAboveEveryLeafBox) {
     EXPECT_LT(lowest, 20.0);
     EXPECT_GT(highest, 300.0);
 }
+
+namespace {
+// An uploader that does its CPU work in prepare(): records the thread each call runs on.
+class PreparingUploader final : public TileUploader {
+public:
+    struct Prepared final : PreparedTile {
+        std::size_t triangles = 0;
+    };
+    std::unique_ptr<PreparedTile> prepare(std::uint32_t, const Scene& scene) override {
+        std::lock_guard lock(mutex);
+        prepareThreads.insert(std::this_thread::get_id());
+        auto p = std::make_unique<Prepared>();
+        p->triangles = scene.triangleCount();
+        return p;
+    }
+    Result<std::size_t> uploadPrepared(std::uint32_t node, std::unique_ptr<PreparedTile> prepared) override {
+        uploadThreads.insert(std::this_thread::get_id());
+        const auto* p = dynamic_cast<const Prepared*>(prepared.get());
+        EXPECT_NE(p, nullptr) << "node " << node;
+        return p ? p->triangles * 36 : 0;
+    }
+    Result<std::size_t> upload(std::uint32_t node, Scene&&) override {
+        ADD_FAILURE() << "node " << node << ": the scene path was taken although prepare() returned a tile";
+        return std::size_t(0);
+    }
+    void release(std::uint32_t) override {}
+    std::mutex mutex;
+    std::set<std::thread::id> prepareThreads, uploadThreads;
+};
+} // namespace
+
+TEST(TileStreamer, PreparedTilesAreMadeOnWorkersAndUploadedOnTheRenderThread) {
+    // The renderer's prepare() (interleaving, mip chains) must not run on the render thread: that is what
+    // kept the 60,000-building district's root upload at 1.1 s of one frame.
+    PreparingUploader up;
+    TileStreamer s(10, [](std::uint32_t n) -> Result<Scene> { return fakeScene(n); }, up);
+    std::vector<LoadRequest> loads;
+    for (std::uint32_t n = 0; n < 6; ++n) loads.push_back({n, LoadReason::Wanted, 1, 1});
+    ASSERT_TRUE(drain(s, loads));
+    for (std::uint32_t n = 0; n < 6; ++n) {
+        EXPECT_EQ(s.residency()[n], TileState::Resident) << n;
+        EXPECT_EQ(s.nodeBytes(n), std::size_t((n % 7 + 1) * 100 * 36)) << "bytes come from the prepared tile";
+    }
+    EXPECT_FALSE(up.prepareThreads.empty());
+    EXPECT_EQ(up.prepareThreads.count(std::this_thread::get_id()), 0u) << "prepare ran on the render thread";
+    EXPECT_EQ(up.uploadThreads, std::set<std::thread::id>{std::this_thread::get_id()});
+}

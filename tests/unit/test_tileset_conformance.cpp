@@ -46,6 +46,8 @@ const Deviation kAccepted[] = {
     {"Samples/TilesetOfTilesets/", "sample of external tilesets, valid"},
     {"Samples/TilesetOfTilesetsWithError/", "sample; the error is inside a b3dm tile (content), the JSON is valid"},
     {"Samples/TilesetWithFullMetadata/", "sample, valid"},
+    {"Samples/SparseImplicitQuadtree/", "sample of implicit tiling (binary subtrees), valid"},
+    {"Samples/ImplicitTileMetadata/", "sample of implicit tiling (JSON subtree, shared buffer); its metadata is not used"},
     {"tilesets/packages/", "3tz/3dtiles package fixtures; their tileset.json is valid"},
     {"tilesets/tiles/", "content fixture folder; its tileset.json is valid"},
     {"tilesets/tilesetWithMultipleExternal", "external tilesets referenced twice: valid"},

@@ -10,9 +10,10 @@
 
 namespace citylod::cli {
 
-void SectionControls::init(const Box3& bounds) {
-    center = bounds.center();
-    const glm::vec3 half(0.5 * bounds.size());
+void SectionControls::init(const Box3& b) {
+    bounds = b;
+    center = b.center();
+    const glm::vec3 half(0.5 * b.size());
     extent = std::max({half.x, half.y, half.z, 1.0f});
     boxMin = -half * 0.5f;
     boxMax = half * 0.5f;
@@ -55,6 +56,73 @@ bool SectionControls::key(int k) {
     }
 }
 
+bool SectionControls::mouseDown(const Ray& ray, int button, int mods) {
+    drag_ = Drag{};
+    if (!(mods & GLFW_MOD_CONTROL)) return false;
+    if (button == GLFW_MOUSE_BUTTON_LEFT && (mods & GLFW_MOD_SHIFT)) {
+        // A new plane through the clicked point; with the section off (or a box) it starts a plane section
+        // with this plane only.
+        const Plane p = planeFacingAway(ray, bounds);
+        const glm::dvec2 a = anglesOf(p.normal);
+        const PlaneControl added{float(a.x), float(a.y), float(offsetThrough(a.x, a.y, -p.d * p.normal, center))};
+        if (mode != 1) planes.clear(), mode = 1;
+        if (planes.size() >= std::size_t(kMaxSectionPlanes)) return true;
+        planes.push_back(added);
+        selected = int(planes.size()) - 1;
+        return true;
+    }
+    if (mode == 2 && button == GLFW_MOUSE_BUTTON_LEFT) {
+        Box3 box;
+        box.min = center + glm::dvec3(boxMin);
+        box.max = center + glm::dvec3(boxMax);
+        const auto hit = intersectBox(ray, box);
+        if (!hit) return false;
+        const int axis = hit->face / 2;
+        const glm::dvec3 grab = ray.at(hit->t);
+        drag_ = Drag{DragKind::BoxFace, hit->face, grab, grab[axis]};
+        return true;
+    }
+    if (mode != 1 || (button != GLFW_MOUSE_BUTTON_LEFT && button != GLFW_MOUSE_BUTTON_RIGHT)) return false;
+    const std::vector<Plane> world = state().planes;
+    if (world.empty()) return false;
+    auto hit = pickSectionPlane(ray, world, bounds, double(extent) * 0.05);
+    if (!hit) {  // nothing under the cursor: the selected plane, where the ray meets it
+        const int s = std::clamp(selected, 0, int(world.size()) - 1);
+        const auto t = intersectPlane(ray, world[std::size_t(s)]);
+        if (!t) return false;
+        hit = PlaneHit{s, ray.at(*t), *t};
+    }
+    selected = hit->plane;
+    const DragKind kind = button == GLFW_MOUSE_BUTTON_LEFT ? DragKind::Move : DragKind::Turn;
+    drag_ = Drag{kind, hit->plane, hit->point, double(planes[std::size_t(hit->plane)].offset)};
+    return true;
+}
+
+void SectionControls::mouseMove(const Ray& ray, double dx, double dy) {
+    if (drag_.kind == DragKind::BoxFace) {
+        const int axis = drag_.index / 2;
+        glm::dvec3 e(0.0);
+        e[axis] = 1.0;
+        const auto s = dragAlongAxis(ray, drag_.grab, e);
+        if (!s) return;
+        const float coord = float(drag_.start + *s - center[axis]);  // relative to the centre, as boxMin/Max
+        if (drag_.index % 2 == 0) boxMax[axis] = std::max(coord, boxMin[axis] + 0.01f);
+        else boxMin[axis] = std::min(coord, boxMax[axis] - 0.01f);
+        return;
+    }
+    if (drag_.index < 0 || drag_.index >= int(planes.size())) return;
+    PlaneControl& p = planes[std::size_t(drag_.index)];
+    if (drag_.kind == DragKind::Move) {
+        const auto s = dragAlongAxis(ray, drag_.grab, normalFromAngles(p.azimuthDeg, p.tiltDeg));
+        if (s) p.offset = float(drag_.start + *s);
+    } else if (drag_.kind == DragKind::Turn) {
+        // 0.3 degrees per pixel; the grabbed point stays on the plane.
+        p.azimuthDeg = std::remainder(p.azimuthDeg - float(dx) * 0.3f, 360.0f);
+        p.tiltDeg = std::clamp(p.tiltDeg - float(dy) * 0.3f, -90.0f, 90.0f);
+        p.offset = float(offsetThrough(p.azimuthDeg, p.tiltDeg, drag_.grab, center));
+    }
+}
+
 void SectionControls::panel() {
     if (!ImGui::CollapsingHeader("section (X)", ImGuiTreeNodeFlags_DefaultOpen)) return;
     ImGui::Combo("mode", &mode, "off\0planes\0box\0");
@@ -82,6 +150,7 @@ void SectionControls::panel() {
         boxMax = glm::max(boxMax, boxMin + glm::vec3(0.01f));
     }
     ImGui::TextDisabled("[ ] move, , . turn, ; ' tilt, 1-6 select, B box");
+    ImGui::TextDisabled("Ctrl+drag: move plane / box face, Ctrl+right-drag: turn, Ctrl+Shift+click: add");
 }
 
 SectionState SectionControls::state() const {
@@ -89,12 +158,7 @@ SectionState SectionControls::state() const {
     s.caps = caps;
     s.hatching = hatching;
     if (mode == 1) {
-        for (const PlaneControl& p : planes) {
-            const double az = glm::radians(double(p.azimuthDeg)), tilt = glm::radians(double(p.tiltDeg));
-            const glm::dvec3 n(std::cos(tilt) * std::cos(az), std::cos(tilt) * std::sin(az), std::sin(tilt));
-            const glm::dvec3 through = center + n * double(p.offset);
-            s.planes.push_back(Plane{n, -glm::dot(n, through)});
-        }
+        for (const PlaneControl& p : planes) s.planes.push_back(planeFromAngles(p.azimuthDeg, p.tiltDeg, p.offset, center));
     } else if (mode == 2) {
         Box3 b;
         b.min = center + glm::dvec3(boxMin);

@@ -3,8 +3,13 @@
 // (so a slider drags a plane along its normal and two sliders rotate it), or a section box; toggles for
 // caps and hatching. Keys: X section on/off, N add a plane (up to six), Backspace remove the selected one,
 // 1-6 select, [ ] move it along its normal, , . turn it about z, ; ' tilt it, B box mode, C caps, H hatch.
+// Mouse (the math is GL-free in SectionPick.h): Ctrl + left drag moves the plane under the cursor along
+// its normal (in box mode: the box face under the cursor along its axis), Ctrl + right drag turns the
+// plane under the cursor about the grabbed point (left-right: azimuth, up-down: tilt), Ctrl + Shift +
+// left click adds a plane through the clicked point facing away from the camera.
 #include "citylod/core/Bounds.h"
 #include "citylod/engine/Section.h"
+#include "citylod/engine/SectionPick.h"
 
 #include <vector>
 
@@ -23,13 +28,30 @@ struct SectionControls {
     bool caps = true, hatching = true;
     glm::dvec3 center{0.0};
     float extent = 10.0f;
+    Box3 bounds;  // the model's: planes are grabbed where they cross it
 
     void init(const Box3& bounds);
+    // Mouse handles. `ray`: cursorRay of the current camera; button, mods: GLFW's. mouseDown returns true
+    // when it took the press (a plane, face or new plane; the camera must not move then).
+    bool mouseDown(const Ray& ray, int button, int mods);
+    void mouseMove(const Ray& ray, double dxPixels, double dyPixels);
+    void mouseUp() { drag_ = Drag{}; }
+    bool dragging() const { return drag_.kind != DragKind::None; }
     // Returns true when the key changed something.
     bool key(int glfwKey);
     // Draws the ImGui section block (inside an open window).
     void panel();
     SectionState state() const;
+
+private:
+    enum class DragKind { None, Move, Turn, BoxFace };
+    struct Drag {
+        DragKind kind = DragKind::None;
+        int index = -1;         // plane index or box face (sectionBoxPlanes order)
+        glm::dvec3 grab{0.0};   // the grabbed point (world)
+        double start = 0.0;     // plane offset or face coordinate (world) when grabbed
+    };
+    Drag drag_;
 };
 
 } // namespace citylod::cli

@@ -1,5 +1,6 @@
 #include "TilesetOptions.h"
 
+#include <algorithm>
 #include <filesystem>
 
 namespace citylod::cli {
@@ -20,6 +21,7 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
     v.lod.sseThreshold = sse;
     v.lod.hysteresis = hysteresis;
     v.lod.maxLoadsInFlight = maxLoads;
+    v.lod.maxDrawLevel = static_cast<std::uint16_t>(std::min(maxDrawLevel, 65535u));
     if (metric == "pixels") v.lod.metric = LodMetric::ScreenPixels;
     else if (metric == "sse") v.lod.metric = LodMetric::ScreenSpaceError;
     else return makeError(ErrorCode::InvalidInput, "--metric " + metric + ": expected pixels or sse");
@@ -63,6 +65,9 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
     app.add_option("--workers", o.workers, "Tilesets: decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
     app.add_option("--max-loads", o.maxLoads, "Tilesets: tile loads in flight at most")
         ->check(CLI::Range(1u, 1024u))->capture_default_str();
+    app.add_option("--max-draw-level", o.maxDrawLevel, "Tilesets: draw nothing coarser than this level (0: leaves "
+                                                       "only; with a huge --tau every node is drawn at this level)")
+        ->check(CLI::Range(0u, 65535u))->capture_default_str();
 }
 
 bool isTilesetArgument(const std::string& argument) {

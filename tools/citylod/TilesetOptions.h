@@ -22,6 +22,7 @@ struct TilesetCliOptions {
     double memoryMiB = 512.0;
     unsigned workers = 2;
     unsigned maxLoads = 8;
+    unsigned maxDrawLevel = 65535;    // nodes above this level are always refined (LodOptions::maxDrawLevel)
 
     Result<TilesetViewOptions> toViewOptions() const;
 };

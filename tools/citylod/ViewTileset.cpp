@@ -129,6 +129,15 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         switch (e.type) {
         case InputEventType::MouseButton:
             if (io.WantCaptureMouse && e.action == GLFW_PRESS) break;
+            // Section handles first (Ctrl + drag, SectionControls.h); a press they take does not move the camera.
+            if (e.action == GLFW_RELEASE && section.dragging()) section.mouseUp();
+            if (e.action == GLFW_PRESS &&
+                section.mouseDown(cursorRay(rig.camera(framed), e.x, e.y, io.DisplaySize.x, io.DisplaySize.y), e.key,
+                                  e.mods)) {
+                lastX = e.x;
+                lastY = e.y;
+                break;
+            }
             if (e.key == GLFW_MOUSE_BUTTON_LEFT) dragging = e.action == GLFW_PRESS;
             if (e.key == GLFW_MOUSE_BUTTON_RIGHT) panning = e.action == GLFW_PRESS;
             lastX = e.x;
@@ -138,7 +147,9 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
             const double dx = e.x - lastX, dy = e.y - lastY;
             lastX = e.x;
             lastY = e.y;
-            if (dragging) {
+            if (section.dragging()) {
+                section.mouseMove(cursorRay(rig.camera(framed), e.x, e.y, io.DisplaySize.x, io.DisplaySize.y), dx, dy);
+            } else if (dragging) {
                 rig.yaw -= dx * 0.005;
                 rig.pitch = std::clamp(rig.pitch - dy * 0.005, glm::radians(-89.0), glm::radians(89.0));
             } else if (panning && !rig.fly) {
@@ -270,6 +281,7 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         if (ImGui::Button(recording ? "stop recording (R)" : "record path (R)")) recording = !recording;
         if (recording) ImGui::Text("recording: %zu keyframes", recorded.size());
         ImGui::TextDisabled("drag: look/orbit, right-drag: pan, WASD/QE: move, F: reframe");
+        ImGui::TextDisabled("sections: Ctrl+drag move, Ctrl+right-drag turn, Ctrl+Shift+click add");
         ImGui::End();
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

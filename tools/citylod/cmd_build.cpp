@@ -8,6 +8,7 @@
 #include "citylod/core/Tileset.h"
 #include "citylod/preprocess/Build.h"
 #include "citylod/preprocess/CloseVolumes.h"
+#include "citylod/preprocess/FeatureBudget.h"
 #include "citylod/preprocess/Clustering.h"
 #include "citylod/preprocess/Generalize.h"
 #include "citylod/preprocess/Georeference.h"
@@ -37,6 +38,7 @@ struct BuildCliOptions {
     double delta = 0.2;
     std::string conflation = "collapse";
     double budgetRatio = 0.5;
+    double trianglesPerPixel = 0.5;
     double maxError = 0.02;
     double tau = 120.0;
     double texelFactor = 4.0;
@@ -61,7 +63,7 @@ std::string fingerprintOf(const BuildCliOptions& o) {
         f += c + ":" + std::to_string(size) + ":" + std::to_string(time) + ";";
     }
     f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
-         ";budget=" + std::to_string(o.budgetRatio) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
+         ";budget=" + std::to_string(o.budgetRatio) + ";tpp=" + std::to_string(o.trianglesPerPixel) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
          ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) + ";leaf=" + std::to_string(o.leafTexels) +
          ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators;
     return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
@@ -124,6 +126,7 @@ Result<void> run(const BuildCliOptions& o) {
     bo.hlod.conflationDelta = o.delta;
     bo.hlod.crackFreeConflation = o.conflation == "collapse";
     bo.hlod.budgetRatio = o.budgetRatio;
+    bo.hlod.maxNodeTriangles = o.trianglesPerPixel > 0 ? nodeTriangleCap(o.tau, 0.1, o.trianglesPerPixel) : 0;
     bo.hlod.maxSimplifyError = o.maxError;
     if (!o.operators.empty()) {
         GeneralizeContext context;
@@ -259,6 +262,10 @@ Command registerBuild(CLI::App& app) {
         ->check(CLI::IsMember({"collapse", "remove"}))->capture_default_str();
     sub->add_option("--budget-ratio", o->budgetRatio, "A parent keeps at most this share of its children's triangles (QEM)")
         ->check(CLI::Range(0.01, 1.0))->capture_default_str();
+    sub->add_option("--triangles-per-pixel", o->trianglesPerPixel,
+                    "A parent keeps at most this many triangles per pixel it can cover when drawn (pi/4 (1.1 tau)^2 "
+                    "pixels); beyond that its smallest buildings are left out. 0: no bound")
+        ->check(CLI::Range(0.0, 100.0))->capture_default_str();
     sub->add_option("--max-error", o->maxError, "Largest QEM error relative to the node's extent")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
     sub->add_option("--tau", o->tau, "Pixel threshold of refinement: a non-leaf node's atlas holds at most (tau*k)^2 texels")
@@ -273,7 +280,8 @@ Command registerBuild(CLI::App& app) {
                                                 "conflate+qem (the default), morphology[:t] (closing by a cube of t metres, "
                                                 "default 2^(level-1)), voxel[:t] (voxelize, close/open, blur, iso-surface), hull (convex hull "
                                                 "per building), cellblock (road cell extruded "
-                                                "at the mean height, outliers apart)");
+                                                "at the mean height, outliers apart), roof[:g] (per building: facade planes, "
+                                                "cell decomposition and roof primitives, g default 2^level m)");
     sub->add_option("--max-children", o->maxChildren, "Largest fan-out of the cluster tree")->check(CLI::Range(2, 1024))->capture_default_str();
     sub->add_option("--frame", o->frame, "Tileset frame: ecef (root transform places the model on the WGS84 globe "
                                          "with PROJ, as CesiumJS expects), local (no root transform), auto (ecef when "

@@ -45,16 +45,19 @@ struct RenderOptions {
     std::string path;
     bool settleEach = false;
     bool noImages = false;
+    std::string frameLog;
     double settleTimeout = 120.0;
     // Sections.
     std::vector<std::string> sections;
     std::string sectionBox;
+    std::string sectionOrigin = "world";
     bool noCaps = false;
     bool noHatch = false;
 };
 
-// --section plane:nx,ny,nz,d (repeatable) and --section-box minx,miny,minz,maxx,maxy,maxz -> the state.
-Result<SectionState> sectionFromOptions(const RenderOptions& o) {
+// --section plane:nx,ny,nz,d (repeatable) and --section-box minx,miny,minz,maxx,maxy,maxz, given relative
+// to `origin` (world metres, from --section-origin) -> the state in world terms.
+Result<SectionState> sectionFromOptions(const RenderOptions& o, const glm::dvec3& origin = glm::dvec3(0.0)) {
     SectionState st;
     st.caps = !o.noCaps;
     st.hatching = !o.noHatch;
@@ -62,19 +65,63 @@ Result<SectionState> sectionFromOptions(const RenderOptions& o) {
         if (text.rfind("box:", 0) == 0) {
             auto box = parseSectionBox(text);
             if (!box) return makeError(box.error().code, "--section: " + box.error().message);
+            box->min += origin;
+            box->max += origin;
             for (const Plane& p : sectionBoxPlanes(*box))
                 if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section: " + ok.error().message);
             continue;
         }
         auto plane = parseSectionPlane(text);
         if (!plane) return makeError(plane.error().code, "--section: " + plane.error().message);
-        if (auto ok = addSectionPlane(st, *plane); !ok) return makeError(ok.error().code, "--section: " + ok.error().message);
+        if (auto ok = addSectionPlane(st, planeFromOrigin(*plane, origin)); !ok)
+            return makeError(ok.error().code, "--section: " + ok.error().message);
     }
     if (!o.sectionBox.empty()) {
         auto box = parseSectionBox(o.sectionBox);
         if (!box) return makeError(box.error().code, "--section-box: " + box.error().message);
+        box->min += origin;
+        box->max += origin;
         for (const Plane& p : sectionBoxPlanes(*box))
             if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section-box: " + ok.error().message);
+    }
+    return st;
+}
+
+// Checks --section and --section-origin before any GL work (bad input fails fast); "center" needs the
+// model's bounds, so only its spelling is checked here.
+Result<void> checkSectionOptions(const RenderOptions& o) {
+    if (o.sectionOrigin != "center" && o.sectionOrigin != "centre")
+        if (auto origin = parseSectionOrigin(o.sectionOrigin, Box3{}); !origin)
+            return makeError(origin.error().code, "--section-origin: " + origin.error().message);
+    auto st = sectionFromOptions(o);
+    if (!st) return st.error();
+    return {};
+}
+
+// The section planes in world terms once the model's bounds are known, and a description of where they
+// lie, so a plane that misses the model (a common slip: the world origin of a tileset is its builder's
+// choice) is reported instead of silently cutting nothing.
+Result<SectionState> resolveSection(const RenderOptions& o, const Box3& bounds) {
+    auto origin = parseSectionOrigin(o.sectionOrigin, bounds);
+    if (!origin) return makeError(origin.error().code, "--section-origin: " + origin.error().message);
+    auto st = sectionFromOptions(o, *origin);
+    if (!st || !st->active()) return st;
+    std::printf("section frame: world metres, x east, y north, z up (the frame of --camera); origin %s = (%.3f, %.3f, "
+                "%.3f); model bounds x [%.3f, %.3f], y [%.3f, %.3f], z [%.3f, %.3f]\n",
+                o.sectionOrigin.c_str(), origin->x, origin->y, origin->z, bounds.min.x, bounds.max.x, bounds.min.y,
+                bounds.max.y, bounds.min.z, bounds.max.z);
+    for (std::size_t i = 0; i < st->planes.size(); ++i) {
+        const Plane& p = st->planes[i];
+        const PlaneSide side = classify(p, bounds);
+        std::printf("  plane %zu: %.4f x + %.4f y + %.4f z + %.3f = 0 (world), %s\n", i + 1, p.normal.x, p.normal.y,
+                    p.normal.z, p.d,
+                    side == PlaneSide::Crossing ? "crosses the model's bounds"
+                    : side == PlaneSide::Kept   ? "keeps all of the model"
+                                                : "cuts all of the model away");
+        if (side != PlaneSide::Crossing)
+            spdlog::warn("section plane {} does not cross the model's bounds (it {}); planes are in world metres "
+                         "relative to --section-origin ({}): try --section-origin center",
+                         i + 1, side == PlaneSide::Kept ? "keeps everything" : "cuts everything away", o.sectionOrigin);
     }
     return st;
 }
@@ -121,8 +168,7 @@ void printTilesetFrame(const TilesetFrameStats& s) {
 Result<void> runTileset(const RenderOptions& o) {
     auto viewOptions = o.tiles.toViewOptions();
     if (!viewOptions) return viewOptions.error();
-    auto section = sectionFromOptions(o);
-    if (!section) return section.error();
+    if (auto ok = checkSectionOptions(o); !ok) return ok;
     auto tree = readTilesetArgument(o.model);  // bad input is reported before any GL setup
     if (!tree) return tree.error();
     std::optional<CameraPath> cameraPath;
@@ -140,6 +186,8 @@ Result<void> runTileset(const RenderOptions& o) {
     if (!view) return view.error();
     TilesetView& v = **view;
     const Box3 bounds = v.bounds();
+    auto section = resolveSection(o, bounds);
+    if (!section) return section.error();
 
     RenderSettings settings;
     settings.textures = !o.noTextures;
@@ -156,6 +204,15 @@ Result<void> runTileset(const RenderOptions& o) {
         if (ec) return makeError(ErrorCode::Io, outDir.string() + ": cannot create folder: " + ec.message());
         std::vector<double> wall;
         wall.reserve(std::size_t(o.frames));
+        // One CSV row per frame, flushed as it happens, so a long or stalled run can be watched live.
+        std::FILE* log = nullptr;
+        if (!o.frameLog.empty()) {
+            log = std::fopen(o.frameLog.c_str(), "w");
+            if (!log) return makeError(ErrorCode::Io, o.frameLog + ": cannot write the frame log");
+            std::fprintf(log, "frame,path_s,wall_ms,frame_cpu_ms,select_ms,upload_ms,triangles,draws,nodes,"
+                              "resident_mib,loads_in_flight,queued,max_level\n");
+        }
+        struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
         for (int f = 0; f < o.frames; ++f) {
             const double t = cameraPath->startTime() +
                              (o.frames > 1 ? cameraPath->duration() * f / (o.frames - 1) : 0.0);
@@ -167,6 +224,17 @@ Result<void> runTileset(const RenderOptions& o) {
             p.present();
             glFinish();
             wall.push_back(msSince(t0));
+            if (log) {
+                const TilesetFrameStats& s = v.stats();
+                int maxLevel = 0;
+                for (int l = 0; l < kStatLevels; ++l)
+                    if (s.nodesPerLevel[std::size_t(l)]) maxLevel = l;
+                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d\n", f, t - cameraPath->startTime(),
+                             wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs, s.render.triangles, s.render.draws,
+                             s.drawnNodes, double(s.residentBytes) / (1024.0 * 1024.0), s.loadsInFlight, s.queued,
+                             maxLevel);
+                std::fflush(log);
+            }
             if (o.noImages) continue;
             auto image = p.readPixels();
             if (!image) return image.error();
@@ -222,11 +290,12 @@ Result<void> runTileset(const RenderOptions& o) {
 Result<void> run(const RenderOptions& o) {
     if (isTilesetArgument(o.model)) return runTileset(o);
     if (!o.path.empty()) return makeError(ErrorCode::InvalidInput, "--path needs a tileset (tileset.json or its folder)");
-    auto section = sectionFromOptions(o);
-    if (!section) return section.error();
+    if (auto ok = checkSectionOptions(o); !ok) return ok;
     auto scene = loadSceneArgument(o.model);
     if (!scene) return scene.error();
     if (scene->primitives.empty()) return makeError(ErrorCode::InvalidInput, o.model + ": contains no triangles to draw");
+    auto section = resolveSection(o, scene->bounds);
+    if (!section) return section.error();
 
     auto platform = openHeadless(o.width, o.height, o.msaa);
     if (!platform) return platform.error();
@@ -244,10 +313,14 @@ Result<void> run(const RenderOptions& o) {
     auto renderer = Renderer::create();
     if (!renderer) return renderer.error();
     const auto uploadStart = std::chrono::steady_clock::now();
-    GpuModel model = renderer->upload(*scene);
+    // Prepared (CPU) and copied (GL) apart, as tile streaming does it: the two halves are reported.
+    PreparedModel prepared = Renderer::prepare(*scene);
+    const double prepareMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - uploadStart).count();
+    GpuModel model = renderer->upload(std::move(prepared));
     glFinish();
     const double uploadMs =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - uploadStart).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - uploadStart).count() - prepareMs;
 
     RenderSettings settings;
     settings.textures = !o.noTextures;
@@ -276,8 +349,8 @@ Result<void> run(const RenderOptions& o) {
 
     const TimingSummary ws = summarize(wall);
     const TimingSummary gs = summarize(gpu);
-    std::printf("%s: %zu triangles, %zu draws, %dx%d, upload %.1f ms\n", o.model.c_str(), last.triangles, last.draws,
-                o.width, o.height, uploadMs);
+    std::printf("%s: %zu triangles, %zu draws, %dx%d, prepare %.1f ms (CPU), upload %.1f ms (GL)\n", o.model.c_str(),
+                last.triangles, last.draws, o.width, o.height, prepareMs, uploadMs);
     std::printf("frame time over %zu frames: mean %.2f ms, median %.2f ms, p95 %.2f ms, min %.2f ms, max %.2f ms"
                 " (%.1f FPS median)\n",
                 ws.count, ws.mean, ws.median, ws.p95, ws.min, ws.max, ws.median > 0 ? 1000.0 / ws.median : 0.0);
@@ -312,14 +385,26 @@ Command registerRender(CLI::App& app) {
                                        "evenly over it into the --out folder");
     sub->add_flag("--settle-each", o->settleEach, "With --path: wait for each frame's selection to complete");
     sub->add_flag("--no-images", o->noImages, "With --path: measure frame times only, write no images");
+    sub->add_option("--frame-log", o->frameLog,
+                    "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
+                    "nodes, resident MiB, loads in flight), flushed per frame");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
         ->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_option("--section", o->sections,
-                    "Section plane plane:nx,ny,nz,d (world metres; keeps n.x + d >= 0, cuts the rest away) or "
-                    "box:minx,miny,minz,maxx,maxy,maxz; repeatable, six planes at most. Closed volumes get caps "
-                    "coloured by class (building body, room, furniture) with a hatch in plane space");
+                    "Section plane plane:nx,ny,nz,d (keeps n.x + d >= 0, cuts the rest away) or "
+                    "box:minx,miny,minz,maxx,maxy,maxz; repeatable, six planes at most. Coordinates: world metres "
+                    "(x east, y north, z up: the frame of --camera; a geocentric tileset is placed in east-north-up "
+                    "metres at its origin) relative to --section-origin. Closed volumes get caps coloured by class "
+                    "(building body red, room yellow, furniture blue) with a hatch in plane space. The run prints "
+                    "the model's bounds and where each plane lies");
     sub->add_option("--section-box", o->sectionBox,
-                    "Section box minx,miny,minz,maxx,maxy,maxz (world metres): keeps what is inside (six planes)");
+                    "Section box minx,miny,minz,maxx,maxy,maxz (relative to --section-origin): keeps what is inside "
+                    "(six planes)");
+    sub->add_option("--section-origin", o->sectionOrigin,
+                    "Origin of --section and --section-box coordinates: world (the world origin; a citylod build puts "
+                    "it at the model's south-west base corner), center (the centre of the model's bounds at their "
+                    "bottom: plane:1,0,0,0 cuts through the middle, plane:0,0,-1,4 keeps the lowest 4 m) or x,y,z")
+        ->capture_default_str();
     sub->add_flag("--no-caps", o->noCaps, "With sections: clip only, draw no caps");
     sub->add_flag("--no-hatch", o->noHatch, "With sections: caps in flat class colours, no hatch lines");
     return [o] { return run(*o); };

@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 
@@ -27,6 +28,7 @@ struct SectionOptions {
     std::string plane;
     std::string out = "out/profile.svg";
     std::string lod = "highest";
+    std::string origin = "world";
     double weldGrid = 1e-6;
     bool noClose = false;
 };
@@ -55,6 +57,15 @@ Result<std::vector<SectionSolid>> tilesetSolids(const std::string& path, double 
     return solids;
 }
 
+// CityJSON files end in .json like tileset.json: tell them apart by the "CityJSON" type near the start.
+bool looksLikeCityJson(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
+    return head.find("\"CityJSON\"") != std::string::npos;
+}
+
 Result<void> run(const SectionOptions& o) {
     auto plane = parseSectionPlane(o.plane);
     if (!plane) return makeError(plane.error().code, "--plane: " + plane.error().message);
@@ -62,7 +73,7 @@ Result<void> run(const SectionOptions& o) {
     if (ext != ".svg" && ext != ".geojson" && ext != ".json")
         return makeError(ErrorCode::InvalidInput, "--out " + o.out + ": the extension must be .svg, .geojson or .json");
     std::vector<SectionSolid> solids;
-    if (isTilesetArgument(o.input)) {
+    if (isTilesetArgument(o.input) && !looksLikeCityJson(o.input)) {
         auto s = tilesetSolids(o.input, o.weldGrid);
         if (!s) return s.error();
         solids = std::move(*s);
@@ -80,9 +91,22 @@ Result<void> run(const SectionOptions& o) {
         }
         solids = sectionSolids(*model);
     }
+    // --origin center|x,y,z: the plane relative to the model (its bounds' centre at their base), as render's
+    // --section-origin.
+    Box3 bounds;
+    for (const SectionSolid& s : solids)
+        for (const glm::dvec3& p : s.positions) bounds.extend(p);
+    auto origin = parseSectionOrigin(o.origin, bounds);
+    if (!origin) return makeError(origin.error().code, "--origin: " + origin.error().message);
+    const Plane world = planeFromOrigin(*plane, *origin);
+    if (classify(world, bounds) != PlaneSide::Crossing)
+        spdlog::warn("the plane {:.4f} x + {:.4f} y + {:.4f} z + {:.3f} = 0 does not cross the model's bounds x [{:.3f}, "
+                     "{:.3f}], y [{:.3f}, {:.3f}], z [{:.3f}, {:.3f}] (try --origin center)",
+                     world.normal.x, world.normal.y, world.normal.z, world.d, bounds.min.x, bounds.max.x, bounds.min.y,
+                     bounds.max.y, bounds.min.z, bounds.max.z);
     ProfileOptions po;
     po.weldGrid = o.weldGrid;
-    const SectionProfile profile = sectionProfile(solids, ProfilePlane{plane->normal, plane->d}, po);
+    const SectionProfile profile = sectionProfile(solids, ProfilePlane{world.normal, world.d}, po);
     const std::string text = ext == ".svg" ? profileToSvg(profile) : profileToGeoJson(profile);
     if (auto w = writeFileAtomic(o.out, text); !w) return w;
 
@@ -117,6 +141,9 @@ Command registerSection(CLI::App& app) {
         ->required();
     sub->add_option("-o,--out", o->out, "Output: .svg (plane coordinates, coloured by class, open chains in red) or "
                                         ".geojson (world coordinates, properties class, id, building, area)")
+        ->capture_default_str();
+    sub->add_option("--origin", o->origin, "Origin of --plane: world, center (the centre of the model's bounds at "
+                                           "their base) or x,y,z, as citylod render --section-origin")
         ->capture_default_str();
     sub->add_option("--lod", o->lod, "City files: LoD per building (highest, lowest or e.g. 2.2)")->capture_default_str();
     sub->add_option("--weld", o->weldGrid, "Welding grid in metres for snapping coincident vertices")

@@ -1,9 +1,11 @@
 // citylod view: the model in a GLFW window with an orbit camera (drag to orbit, right-drag or WASD to pan,
-// scroll to zoom, F to reframe, P to save a screenshot, Esc to quit).
+// scroll to zoom, F to reframe, P to save a screenshot, Esc to quit), and the section keys and mouse
+// handles of SectionControls.h (X on/off, Ctrl + drag moves a plane, ...), as in the tileset viewer.
 
 #include "Commands.h"
 #include "OpenPlatform.h"
 #include "SceneSource.h"
+#include "SectionControls.h"
 #include "ViewTileset.h"
 
 #include "citylod/engine/Platform.h"
@@ -68,9 +70,22 @@ Result<void> run(const ViewOptions& o) {
     bool dragging = false, panning = false, screenshotRequested = false, escape = false;
     double lastX = 0, lastY = 0;
     const double radius = std::max(scene->bounds.radius(), 1.0);
+    SectionControls section;
+    section.init(scene->bounds);
+    // Cursor ray of the current camera (the window is not scaled here: cursor units are framebuffer pixels).
+    const auto rayAt = [&](double x, double y) {
+        const Extent size = p.framebufferSize();
+        return cursorRay(orbit.camera(framed), x, y, size.width, size.height);
+    };
     p.setEventHandler([&](const InputEvent& e) {
         switch (e.type) {
         case InputEventType::MouseButton:
+            if (e.action == GLFW_RELEASE && section.dragging()) section.mouseUp();
+            if (e.action == GLFW_PRESS && section.mouseDown(rayAt(e.x, e.y), e.key, e.mods)) {
+                lastX = e.x;
+                lastY = e.y;
+                break;
+            }
             if (e.key == GLFW_MOUSE_BUTTON_LEFT) dragging = e.action == GLFW_PRESS;
             if (e.key == GLFW_MOUSE_BUTTON_RIGHT) panning = e.action == GLFW_PRESS;
             lastX = e.x;
@@ -80,7 +95,9 @@ Result<void> run(const ViewOptions& o) {
             const double dx = e.x - lastX, dy = e.y - lastY;
             lastX = e.x;
             lastY = e.y;
-            if (dragging) {
+            if (section.dragging()) {
+                section.mouseMove(rayAt(e.x, e.y), dx, dy);
+            } else if (dragging) {
                 orbit.yaw -= dx * 0.005;
                 orbit.pitch = std::clamp(orbit.pitch + dy * 0.005, glm::radians(-5.0), glm::radians(89.0));
             } else if (panning) {
@@ -99,6 +116,7 @@ Result<void> run(const ViewOptions& o) {
             if (e.key == GLFW_KEY_ESCAPE) escape = true;
             if (e.key == GLFW_KEY_F) reframe();
             if (e.key == GLFW_KEY_P) screenshotRequested = true;
+            section.key(e.key);
             {
                 const glm::dvec3 right(-std::sin(orbit.yaw), std::cos(orbit.yaw), 0.0);
                 const glm::dvec3 forward(-std::cos(orbit.yaw), -std::sin(orbit.yaw), 0.0);
@@ -119,8 +137,11 @@ Result<void> run(const ViewOptions& o) {
         fitDepthRange(cam, scene->bounds);
         const Extent extent = p.framebufferSize();
         if (extent.width == 0 || extent.height == 0) continue;
+        settings.section = section.state();
         renderer->beginFrame(p.drawFramebuffer(), extent, cam, settings);
         renderer->draw(model);
+        const GpuModel* const drawn[] = {&model};
+        if (auto caps = renderer->drawSectionCaps(drawn); !caps) return caps;
         renderer->endFrame();
         const bool lastFrame = o.frames > 0 && frame >= o.frames;
         if ((lastFrame && !o.screenshot.empty()) || screenshotRequested) {
@@ -142,7 +163,9 @@ Command registerView(CLI::App& app) {
     auto o = std::make_shared<ViewOptions>();
     CLI::App* sub = app.add_subcommand(
         "view", "Show a model in a window (GLFW): drag to orbit, right-drag/WASD to pan, scroll to zoom, F reframe, "
-                "P screenshot, Esc quit");
+                "P screenshot, Esc quit. Sections: X on/off, N add a plane, [ ] move, , . turn, ; ' tilt, B box, C caps, "
+                "H hatch; Ctrl+drag moves the plane (or box face) under the cursor, Ctrl+right-drag turns it, "
+                "Ctrl+Shift+click adds one");
     sub->add_option("model", o->model, std::string(kModelArgumentHelp) +
                                            ", or a 3D Tiles tileset (tileset.json or its folder: ImGui panel with tau, "
                                            "metric, debug views and statistics; Tab switches orbit/fly (WASD, QE, mouse))")

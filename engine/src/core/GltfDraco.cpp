@@ -1,12 +1,13 @@
-// Draco-compressed glTF primitives (KHR_draco_mesh_compression), decoded with libdraco following the
-// extension specification: the primitive's accessors describe the decoded data, the extension maps
-// attribute semantics to Draco attribute unique ids.
+// Draco-compressed glTF primitives (KHR_draco_mesh_compression), following the extension specification:
+// the primitive's accessors describe the decoded data, the extension maps attribute semantics to Draco
+// attribute unique ids. The Draco stream itself is decoded by citylod_draco (DracoCodec.h), a separate
+// library, so that libdraco's bundled tinygltf never meets ours; this file holds the tinygltf side.
 #include "GltfDraco.h"
 
 #include <tiny_gltf.h>
 
 #ifdef CITYLOD_HAVE_DRACO
-#include <draco/compression/decode.h>
+#include "DracoCodec.h"
 #endif
 
 #include <cstring>
@@ -28,18 +29,6 @@ int componentsOf(int type) {
     case TINYGLTF_TYPE_VEC3: return 3;
     case TINYGLTF_TYPE_VEC4: return 4;
     default: return 0;
-    }
-}
-
-template <class T> void convertAll(const draco::PointAttribute& att, const draco::Mesh& mesh, int n, std::vector<std::uint8_t>& out, bool& ok) {
-    out.resize(std::size_t(mesh.num_points()) * std::size_t(n) * sizeof(T));
-    T value[4];
-    for (draco::PointIndex p(0); p < mesh.num_points(); ++p) {
-        if (!att.ConvertValue<T>(att.mapped_index(p), std::int8_t(n), value)) {
-            ok = false;
-            return;
-        }
-        std::memcpy(out.data() + std::size_t(p.value()) * std::size_t(n) * sizeof(T), value, std::size_t(n) * sizeof(T));
     }
 }
 
@@ -79,57 +68,46 @@ Result<void> decodeDracoPrimitives(tinygltf::Model& model, const std::string& na
             const auto& data = model.buffers[std::size_t(view.buffer)].data;
             if (view.byteOffset > data.size() || view.byteLength > data.size() - view.byteOffset)
                 return fail("bufferView " + std::to_string(viewIndex) + " exceeds its buffer");
-            draco::DecoderBuffer in;
-            in.Init(reinterpret_cast<const char*>(data.data() + view.byteOffset), view.byteLength);
-            draco::Decoder decoder;
-            auto decoded = decoder.DecodeMeshFromBuffer(&in);
-            if (!decoded.ok()) return fail("Draco cannot decode the stream: " + decoded.status().error_msg_string());
-            const std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
-            if (!mesh) return fail("the stream holds no mesh");
 
+            // The semantics the extension compresses and the primitive uses (the spec allows extra
+            // compressed attributes), each as the layout its accessor declares.
             const tinygltf::Value& attributes = ext.Get("attributes");
             if (!attributes.IsObject()) return fail("attributes missing");
+            std::vector<std::string> semantics;
+            std::vector<dracocodec::AttributeRequest> requests;
             for (const std::string& semantic : attributes.Keys()) {
                 auto acc = prim.attributes.find(semantic);
-                if (acc == prim.attributes.end()) continue;  // the spec allows extra compressed attributes
+                if (acc == prim.attributes.end()) continue;
                 if (acc->second < 0 || std::size_t(acc->second) >= model.accessors.size())
                     return fail(semantic + ": accessor " + std::to_string(acc->second) + " does not exist");
-                tinygltf::Accessor& accessor = model.accessors[std::size_t(acc->second)];
+                const tinygltf::Accessor& accessor = model.accessors[std::size_t(acc->second)];
                 const tinygltf::Value& id = attributes.Get(semantic);
                 if (!id.IsInt() && !id.IsNumber()) return fail(semantic + ": attribute id is not a number");
-                const draco::PointAttribute* att = mesh->GetAttributeByUniqueId(std::uint32_t(id.GetNumberAsInt()));
-                if (!att) return fail(semantic + ": attribute " + std::to_string(id.GetNumberAsInt()) + " is not in the stream");
+                if (id.GetNumberAsInt() < 0) return fail(semantic + ": attribute id is negative");
                 const int n = componentsOf(accessor.type);
-                if (n == 0 || n > 4 || att->num_components() < n)
-                    return fail(semantic + ": accessor type does not match the decoded attribute");
-                std::vector<std::uint8_t> bytes;
-                bool ok = true;
-                switch (accessor.componentType) {
-                case TINYGLTF_COMPONENT_TYPE_FLOAT: convertAll<float>(*att, *mesh, n, bytes, ok); break;
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: convertAll<std::uint8_t>(*att, *mesh, n, bytes, ok); break;
-                case TINYGLTF_COMPONENT_TYPE_BYTE: convertAll<std::int8_t>(*att, *mesh, n, bytes, ok); break;
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: convertAll<std::uint16_t>(*att, *mesh, n, bytes, ok); break;
-                case TINYGLTF_COMPONENT_TYPE_SHORT: convertAll<std::int16_t>(*att, *mesh, n, bytes, ok); break;
-                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: convertAll<std::uint32_t>(*att, *mesh, n, bytes, ok); break;
-                default: return fail(semantic + ": unsupported componentType " + std::to_string(accessor.componentType));
-                }
-                if (!ok) return fail(semantic + ": values cannot be converted to the accessor's componentType");
-                accessor.count = std::size_t(mesh->num_points());
-                attach(model, accessor, std::move(bytes));
+                if (n == 0) return fail(semantic + ": accessor type does not match the decoded attribute");
+                semantics.push_back(semantic);
+                requests.push_back({std::uint32_t(id.GetNumberAsInt()), accessor.componentType, n});
+            }
+            dracocodec::DecodedMesh decoded;
+            dracocodec::DecodeFailure failure;
+            if (!dracocodec::decodeMesh(std::span(data.data() + view.byteOffset, view.byteLength), requests, decoded, failure))
+                return fail(failure.request >= 0 ? semantics[std::size_t(failure.request)] + ": " + failure.reason : failure.reason);
+
+            for (std::size_t i = 0; i < semantics.size(); ++i) {
+                tinygltf::Accessor& accessor = model.accessors[std::size_t(prim.attributes[semantics[i]])];
+                accessor.count = decoded.pointCount;
+                attach(model, accessor, std::move(decoded.attributes[i]));
             }
             if (prim.indices >= 0) {
                 if (std::size_t(prim.indices) >= model.accessors.size())
                     return fail("indices: accessor " + std::to_string(prim.indices) + " does not exist");
                 tinygltf::Accessor& accessor = model.accessors[std::size_t(prim.indices)];
-                std::vector<std::uint8_t> bytes(std::size_t(mesh->num_faces()) * 3 * 4);
-                for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
-                    const auto& face = mesh->face(f);
-                    const std::uint32_t idx[3] = {face[0].value(), face[1].value(), face[2].value()};
-                    std::memcpy(bytes.data() + std::size_t(f.value()) * 12, idx, 12);
-                }
+                std::vector<std::uint8_t> bytes(decoded.indices.size() * 4);
+                if (!bytes.empty()) std::memcpy(bytes.data(), decoded.indices.data(), bytes.size());
                 accessor.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
                 accessor.type = TINYGLTF_TYPE_SCALAR;
-                accessor.count = std::size_t(mesh->num_faces()) * 3;
+                accessor.count = decoded.indices.size();
                 attach(model, accessor, std::move(bytes));
             }
         }

@@ -468,7 +468,7 @@ private:
 
 // Compressed geometry would make tinygltf fail with a confusing accessor error; look at
 // extensionsRequired first so the user learns what is really missing. `json` is the glTF JSON text.
-// Meshopt (EXT_/KHR_meshopt_compression) is decoded (GltfMeshopt.cpp), Draco only with CITYLOD_DRACO.
+// Meshopt (EXT_/KHR_meshopt_compression) is decoded (GltfMeshopt.cpp), Draco via citylod_draco.
 Result<void> checkRequiredExtensions(std::string_view json, const std::string& name) {
     const auto doc = nlohmann::json::parse(json.begin(), json.end(), nullptr, false);
     if (doc.is_discarded() || !doc.is_object()) return {};  // tinygltf reports the syntax error with context

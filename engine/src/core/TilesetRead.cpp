@@ -2,6 +2,7 @@
 // explicit stack (no recursion), so a deeply nested or cyclic input ends in an Error, never a crash.
 #include "citylod/core/Tileset.h"
 
+#include "TilesetImplicit.h"
 #include "TilesetJson.h"
 #include "citylod/core/FileIo.h"
 
@@ -265,8 +266,7 @@ private:
             return invalid(fn, p.pointer, "more than " + std::to_string(options_.maxNodes) + " tiles");
         if (p.depth >= options_.maxTileDepth)
             return invalid(fn, p.pointer, "tiles nested deeper than " + std::to_string(options_.maxTileDepth) + " levels");
-        if (t.contains("implicitTiling"))
-            return unsupported(fn, p.pointer + "/implicitTiling", "implicit tiling is not supported");
+        const bool implicit = t.contains("implicitTiling");  // expanded below (TilesetImplicit.cpp)
         if (auto e = checkExtensions(t, fn, p.pointer); !e) return e.error();
 
         TileNode node;
@@ -342,6 +342,17 @@ private:
         auto children = t.find("children");
         if (children != t.end() && !children->is_array())
             return invalid(fn, p.pointer + "/children", std::string("expected an array, found ") + typeName(*children));
+        // An implicit root's content uri is a template for all its tiles, and its children are implied.
+        std::string contentTemplate;
+        if (implicit) {
+            if (children != t.end()) return invalid(fn, p.pointer + "/children", "a tile with implicitTiling must not have children");
+            if (c && c->contains("boundingVolume"))
+                return invalid(fn, contentPtr + "/boundingVolume", "not allowed on a tile with implicitTiling (it cannot be subdivided)");
+            if (endsWithJson(uri))
+                return unsupported(fn, contentPtr + "/uri", "implicit tiles whose content is an external tileset are not supported");
+            contentTemplate = std::move(uri);
+            uri.clear();
+        }
 
         const auto index = static_cast<std::uint32_t>(tree_.nodes.size());
         bool external = false;
@@ -358,6 +369,10 @@ private:
         if (external) node.contentUri.clear();
         tree_.nodes.push_back(std::move(node));
         if (p.parent >= 0) tree_.nodes[static_cast<std::size_t>(p.parent)].children.push_back(index);
+        if (implicit)
+            return implicit_tiling::expand({&t["implicitTiling"], fn, p.pointer, file.relDir, contentTemplate, contentPtr + "/uri",
+                                            index, p.depth},
+                                           tree_, options_);
 
         if (children != t.end())  // pushed in reverse so they are read (and indexed) in file order
             for (std::size_t i = children->size(); i-- > 0;)

@@ -1,15 +1,28 @@
 #pragma once
 // 2D textures with immutable storage. fromImage() uploads RGBA8 (or expands 1-3 channel images) and
-// builds the full mip chain, sampled trilinear with anisotropy where available.
+// builds the full mip chain, sampled trilinear, with anisotropic filtering up to maxAnisotropy (1 = off)
+// where the driver has it.
 
 #include "GlObject.h"
 #include "citylod/core/Image.h"
 
+#include <span>
+
 namespace citylod::gl {
+
+// The anisotropy the renderer asks for on the current context: 4 on GPUs, 1 (off) on software rasterizers.
+// Why off there: Mesa llvmpipe's anisotropic filter takes many taps per pixel at grazing angles, and one
+// street-level frame of the 60,000-building district's root tile (a 1024^2 atlas seen edge-on over
+// kilometres) took over 100 s with 4x anisotropy against 5 s without (docs/benchmarks.md). The environment
+// variable CITYLOD_ANISOTROPY=N (1..16) overrides it. Needs a current context.
+float defaultMaxAnisotropy();
 
 class Texture {
 public:
-    static Texture fromImage(const Image& image, bool mipmaps = true, bool repeat = true);
+    static Texture fromImage(const Image& image, bool mipmaps = true, bool repeat = true, float maxAnisotropy = 1.0f);
+    // A mip-mapped sRGB texture from RGBA8 levels made on the CPU (srgbMipChain: level 0 first, each level
+    // max(1, floor(size / 2)) of the one above, down to 1x1); no glGenerateMipmap on the GL thread.
+    static Texture fromLevels(std::span<const Image> levels, bool repeat = true, float maxAnisotropy = 1.0f);
     // An empty render target (e.g. GL_RGBA8, GL_DEPTH24_STENCIL8), optionally multisampled.
     static Texture renderTarget(GLenum internalFormat, int width, int height, int samples = 0);
 

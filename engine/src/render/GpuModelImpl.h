@@ -23,6 +23,31 @@ struct GpuPrimitive {
     bool anyInward = false;   // some closed feature faces inward (its stencil pass runs with swapped ops)
 };
 
+// PreparedModel's CPU data, one entry per GpuPrimitive / gl::Texture to be.
+struct PreparedPrimitive {
+    std::vector<float> interleaved;  // the GpuPrimitive::vertices layout
+    std::vector<std::uint32_t> indices;
+    glm::dvec3 origin{0.0};
+    glm::vec4 baseColor{1.0f};
+    int texture = -1;
+    bool doubleSided = false;
+    bool anyCapable = false;
+    bool anyInward = false;
+    std::size_t triangles = 0;
+};
+
+struct PreparedModel::Impl {
+    std::vector<PreparedPrimitive> primitives;
+    std::vector<std::vector<Image>> textures;  // RGBA mip chains, level 0 first
+    Box3 bounds;
+    std::size_t closedFeatures = 0, openFeatures = 0;
+    std::size_t bytes = 0;
+};
+
+// RGBA8 sRGB mip chain of `image` (1-4 channels): level 0 expanded to RGBA, then each level the 2x2 box
+// average of the one above in linear light (alpha linearly), sizes max(1, floor(size / 2)) as GL's.
+std::vector<Image> srgbMipChain(const Image& image);
+
 struct GpuModel::Impl {
     std::vector<GpuPrimitive> primitives;
     std::vector<gl::Texture> textures;

@@ -49,6 +49,7 @@ struct Renderer::Impl {
     std::chrono::steady_clock::time_point frameStart;
     std::optional<SectionCaps> caps;
     SectionFrame sectionFrame;
+    float maxAnisotropy = 1.0f;  // gl::defaultMaxAnisotropy() of the context the renderer was created on
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -74,41 +75,23 @@ Result<Renderer> Renderer::create() {
     auto caps = SectionCaps::create();
     if (!caps) return caps.error();
     r.impl_->caps = std::move(*caps);
+    r.impl_->maxAnisotropy = gl::defaultMaxAnisotropy();
     return r;
 }
 
-GpuModel Renderer::upload(const Scene& scene) const {
+GpuModel Renderer::upload(const Scene& scene) const { return upload(prepare(scene)); }
+
+GpuModel Renderer::upload(PreparedModel&& prepared) const {
     GpuModel model;
     auto& m = model.impl();
-    std::vector<int> textureSlot(scene.textures.size(), -1);
-    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
-        if (scene.textures[i].image.empty()) continue;
-        textureSlot[i] = int(m.textures.size());
-        m.textures.push_back(gl::Texture::fromImage(scene.textures[i].image));
-        // Full mip chain is 4/3 of the base level.
-        m.bytes += std::size_t(scene.textures[i].image.width) * scene.textures[i].image.height * 4 * 4 / 3;
-    }
-    const CapabilityReport closed = closedFeatureVertices(scene);
-    m.closedFeatures = closed.closedFeatures;
-    m.openFeatures = closed.openFeatures;
-    for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
-        const MeshPrimitive& p = scene.primitives[pi];
-        if (p.indices.empty() || p.positions.empty()) continue;
-        std::vector<float> interleaved;
-        interleaved.reserve(p.positions.size() * 10);
-        bool anyCapable = false, anyInward = false;
-        for (std::size_t i = 0; i < p.positions.size(); ++i) {
-            const glm::vec3 n = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
-            const glm::vec2 uv = i < p.uvs.size() ? p.uvs[i] : glm::vec2(0.0f);
-            const float semantic = i < p.semantics.size() ? float(p.semantics[i]) : 0.0f;
-            const std::uint8_t capable = closed.capable[pi][i];
-            anyCapable = anyCapable || capable != kCapOpen;
-            anyInward = anyInward || capable == kCapInward;
-            interleaved.insert(interleaved.end(), {p.positions[i].x, p.positions[i].y, p.positions[i].z, n.x, n.y,
-                                                   n.z, uv.x, uv.y, semantic, float(capable)});
-        }
+    PreparedModel::Impl& src = prepared.impl();
+    for (const std::vector<Image>& levels : src.textures)
+        m.textures.push_back(gl::Texture::fromLevels(levels, true, impl_->maxAnisotropy));
+    m.closedFeatures = src.closedFeatures;
+    m.openFeatures = src.openFeatures;
+    for (PreparedPrimitive& p : src.primitives) {
         GpuPrimitive g;
-        g.vertices = gl::Buffer::fromSpan(std::span<const float>(interleaved));
+        g.vertices = gl::Buffer::fromSpan(std::span<const float>(p.interleaved));
         g.indices = gl::Buffer::fromSpan(std::span<const std::uint32_t>(p.indices));
         g.vao = gl::VertexArray::create();
         const GLsizei stride = 10 * sizeof(float);
@@ -117,25 +100,19 @@ GpuModel Renderer::upload(const Scene& scene) const {
         g.vao.attribute(2, 0, g.vertices, 2, stride, 6 * sizeof(float));
         g.vao.attribute(3, 0, g.vertices, 1, stride, 8 * sizeof(float));
         g.vao.attribute(4, 0, g.vertices, 1, stride, 9 * sizeof(float));
-        g.anyCapable = anyCapable;
-        g.anyInward = anyInward;
+        g.anyCapable = p.anyCapable;
+        g.anyInward = p.anyInward;
         g.vao.elements(g.indices);
         g.indexCount = GLsizei(p.indices.size());
         g.origin = p.origin;
-        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
-            const SceneMaterial& mat = scene.materials[std::size_t(p.material)];
-            g.baseColor = mat.baseColor;
-            g.doubleSided = mat.doubleSided;
-            if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty())
-                g.texture = textureSlot[std::size_t(mat.texture)];
-        } else {
-            g.baseColor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
-        }
-        m.bytes += g.vertices.size() + g.indices.size();
-        m.triangles += p.triangleCount();
+        g.baseColor = p.baseColor;
+        g.doubleSided = p.doubleSided;
+        g.texture = p.texture;
+        m.triangles += p.triangles;
         m.primitives.push_back(std::move(g));
     }
-    m.bounds = scene.bounds;
+    m.bytes = src.bytes;
+    m.bounds = src.bounds;
     return model;
 }
 

@@ -96,6 +96,23 @@ Result<void> addSectionPlane(SectionState& state, const Plane& plane) {
     return {};
 }
 
+Result<glm::dvec3> parseSectionOrigin(std::string_view text, const Box3& bounds) {
+    if (text == "world") return glm::dvec3(0.0);
+    if (text == "center" || text == "centre") {
+        if (bounds.empty())
+            return makeError(ErrorCode::InvalidInput, "section origin 'center': the model has no bounds (nothing to draw)");
+        const glm::dvec3 c = bounds.center();
+        return glm::dvec3(c.x, c.y, bounds.min.z);
+    }
+    auto v = parseNumbers(text, 3, "section origin (world, center or x,y,z)");
+    if (!v) return v.error();
+    return glm::dvec3((*v)[0], (*v)[1], (*v)[2]);
+}
+
+Plane planeFromOrigin(const Plane& relative, const glm::dvec3& origin) {
+    return Plane{relative.normal, relative.d - glm::dot(relative.normal, origin)};
+}
+
 PlaneSide classify(const Plane& plane, const Sphere& sphere) {
     return sideOf(plane.signedDistance(sphere.center), sphere.radius);
 }

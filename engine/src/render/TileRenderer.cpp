@@ -17,6 +17,26 @@ Result<std::size_t> GpuTileStore::upload(std::uint32_t node, Scene&& scene) {
     return models_[node]->gpuBytes();
 }
 
+namespace {
+struct PreparedGpuTile final : PreparedTile {
+    PreparedModel model;
+};
+} // namespace
+
+std::unique_ptr<PreparedTile> GpuTileStore::prepare(std::uint32_t, const Scene& scene) {
+    auto tile = std::make_unique<PreparedGpuTile>();
+    tile->model = Renderer::prepare(scene);
+    return tile;
+}
+
+Result<std::size_t> GpuTileStore::uploadPrepared(std::uint32_t node, std::unique_ptr<PreparedTile> prepared) {
+    auto* tile = dynamic_cast<PreparedGpuTile*>(prepared.get());
+    if (node >= models_.size() || !tile)
+        return makeError(ErrorCode::Internal, "tile store: node " + std::to_string(node) + " has no prepared model");
+    models_[node] = renderer_->upload(std::move(tile->model));
+    return models_[node]->gpuBytes();
+}
+
 glm::vec3 levelColor(int level) {
     static constexpr std::array<glm::vec3, kLevelPaletteSize> palette{{
         {0.90f, 0.06f, 0.06f},  // 0 red

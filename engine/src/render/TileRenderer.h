@@ -14,6 +14,9 @@ class GpuTileStore final : public TileUploader {
 public:
     GpuTileStore(Renderer& renderer, std::size_t nodeCount) : renderer_(&renderer), models_(nodeCount) {}
     Result<std::size_t> upload(std::uint32_t node, Scene&& scene) override;
+    // Worker side: Renderer::prepare (interleaved vertices, mip chains), so upload() only copies.
+    std::unique_ptr<PreparedTile> prepare(std::uint32_t node, const Scene& scene) override;
+    Result<std::size_t> uploadPrepared(std::uint32_t node, std::unique_ptr<PreparedTile> prepared) override;
     void release(std::uint32_t node) override { models_[node].reset(); }
     const GpuModel* model(std::uint32_t node) const { return models_[node] ? &*models_[node] : nullptr; }
 

@@ -3,6 +3,10 @@
 #include "citylod/core/TileContent.h"
 #include "citylod/engine/TileStreamer.h"
 
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <memory>
 
 namespace citylod {
 
@@ -25,15 +29,23 @@ void transformScene(Scene& scene, const glm::dmat4& transform) {
 }
 
 TileDecoder makeFileTileDecoder(const TileTree& tree) {
-    return [&tree](std::uint32_t node) -> Result<Scene> {
+    auto warned = std::make_shared<std::atomic<int>>(0);  // decoders run on several worker threads
+    return [&tree, warned](std::uint32_t node) -> Result<Scene> {
         if (node >= tree.nodes.size())
             return makeError(ErrorCode::Internal, "tile " + std::to_string(node) + ": no such node");
         const std::filesystem::path path = tree.contentPath(node);
         auto bytes = readFileBytes(path);
         if (!bytes) return bytes.error();
-        // glTF, GLB or b3dm by the first bytes; other formats fail this tile only, with their name.
+        // glTF, GLB, b3dm or cmpt by the first bytes; other formats fail this tile only, with their name.
         auto scene = readTileContent(*bytes, path.string() + " (tile " + std::to_string(node) + ")", path.parent_path());
         if (!scene) return scene.error();
+        // Parts not drawn (a cmpt's inner i3dm, an undecodable texture): said when the tile loads, never
+        // per frame, and only the first 20 of a run, so a large foreign tileset cannot flood the log.
+        for (const std::string& w : scene->warnings) {
+            const int n = (*warned)++;
+            if (n < 20) spdlog::warn("tile {}: {}", node, w);
+            if (n == 20) spdlog::warn("further tile content warnings are not shown");
+        }
         transformScene(*scene, tree.nodes[node].worldTransform);
         return scene;
     };

@@ -46,10 +46,15 @@ void TileStreamer::workerLoop(std::stop_token stop) {
             ++decoding_;
         }
         Result<Scene> scene = decoder_(node);
+        std::unique_ptr<PreparedTile> prepared;
+        if (scene) {
+            prepared = uploader_->prepare(node, *scene);
+            if (prepared) scene = Scene{};  // its bytes now live in `prepared`
+        }
         {
             std::lock_guard lock(mutex_);
             --decoding_;
-            done_.push_back(Decoded{node, std::move(scene)});
+            done_.push_back(Decoded{node, std::move(scene), std::move(prepared)});
         }
     }
 }
@@ -80,8 +85,9 @@ void TileStreamer::beginFrame() {
         if (stats_.uploadedThisFrame > 0 && spent >= options_.uploadBudgetMs) break;
         Decoded d = std::move(pendingUpload_.front());
         pendingUpload_.pop_front();
-        Result<std::size_t> bytes = d.scene ? uploader_->upload(d.node, std::move(d.scene.value()))
-                                            : Result<std::size_t>(d.scene.error());
+        Result<std::size_t> bytes = d.prepared ? uploader_->uploadPrepared(d.node, std::move(d.prepared))
+                                    : d.scene  ? uploader_->upload(d.node, std::move(d.scene.value()))
+                                               : Result<std::size_t>(d.scene.error());
         {
             std::lock_guard lock(mutex_);
             inFlight_[d.node] = 0;

@@ -5,6 +5,7 @@
 #include "citylod/preprocess/Simplify.h"
 
 #include "generalize/CellBlockOperator.h"
+#include "generalize/RoofPrimitives.h"
 
 #include <algorithm>
 #include <cmath>
@@ -130,7 +131,17 @@ Result<Operator> makeNamedOperator(const std::string& spec, int level, const Hlo
         if (!context.clustering) return specError(spec, "cellblock needs the clustering (road cells and building facts)");
         return generalize::cellBlockOperator(context, options);
     }
-    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock)");
+    if (name == "roof") {
+        double g = std::ldexp(1.0, std::max(1, level));
+        if (!parameter.empty()) {
+            char* end = nullptr;
+            g = std::strtod(parameter.c_str(), &end);
+            if (end == parameter.c_str() || *end != '\0' || !(g > 0.0) || !std::isfinite(g))
+                return specError(spec, "roof's generalisation distance must be a positive number of metres, e.g. roof:2");
+        }
+        return generalize::roofPrimitiveOperator(g);
+    }
+    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, roof[:g])");
 }
 
 Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, const HlodOptions& options,

@@ -2,6 +2,7 @@
 // compare conflation modes (seed 002 §3.6–3.7; see Hlod.h).
 
 #include "citylod/preprocess/Hlod.h"
+#include "citylod/preprocess/SectionProfile.h"
 
 #include <algorithm>
 #include <cmath>
@@ -93,6 +94,7 @@ NodeMesh buildingMesh(const CityModel& model, std::size_t buildingIndex) {
         MeshPatch patch;
         const bool textured = s.texture >= 0 && std::size_t(s.texture) < model.textures.size() && s.uvs.size() == s.rings.size();
         patch.texture = textured ? s.texture : -1;
+        patch.volume = sectionFeatureOf(b, s);
         if (s.material >= 0 && std::size_t(s.material) < model.materials.size())
             patch.color = model.materials[std::size_t(s.material)].diffuse;
         else

@@ -1,9 +1,10 @@
 // The default parent operator "conflate+qem": the union of the children's meshes, conflated by
 // small-triangle removal (seed 002 §3.6, Conflate.h), then QEM-simplified to the level's budget
-// (Simplify.h) and ordered for rendering. Generalization operators of later issues register by level in
+// (Simplify.h), bounded by the pixels the node can cover (FeatureBudget.h) and ordered for rendering. Generalization operators of later issues register by level in
 // HlodOptions::operators with the same signature.
 
 #include "citylod/preprocess/Conflate.h"
+#include "citylod/preprocess/FeatureBudget.h"
 #include "citylod/preprocess/Simplify.h"
 
 #include <cmath>
@@ -34,6 +35,9 @@ Operator defaultOperator(const HlodOptions& options) {
             so.lockBorders = options.lockBorders;
             mesh = simplifyMesh(mesh, so).mesh;
         }
+        // Per-feature QEM stops at a box per building; the pixel bound goes further by leaving out the
+        // smallest buildings (a no-op on all but the coarsest nodes of large districts).
+        dropSmallestFeatures(mesh, options.maxNodeTriangles);
         optimizeForRendering(mesh);
         return mesh;
     };

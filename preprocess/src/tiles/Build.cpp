@@ -257,16 +257,11 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         content.atlasUvs = std::move(atlas.uvs);
         content.atlasJpeg = std::move(*jpeg);
         content.center = no.box.center();
-        std::unordered_map<std::uint32_t, std::uint32_t> local;
-        for (std::size_t k = 0; k < cn.buildings.size(); ++k) local[std::uint32_t(cn.buildings[k])] = std::uint32_t(k);
-        content.featureCount = std::uint32_t(cn.buildings.size());
-        content.featureIds.resize(mesh.vertexCount());
-        for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-            auto it = local.find(mesh.features[v]);
-            if (it == local.end()) return makeError(ErrorCode::Internal, "build: node " + std::to_string(index) + ": a vertex belongs to a building outside the node");
-            content.featureIds[v] = it->second;
-        }
         content.name = "node " + std::to_string(index);
+        // Leaves: one feature id per volume (room, wall element, slab) for cross-section caps and profiles;
+        // generalized levels: one per building (their interiors are merged away). TileWriter.h.
+        if (auto f = assignTileFeatures(mesh, model, cn.buildings, leaf, content); !f)
+            return makeError(f.error().code, "build: " + f.error().message);
         auto glb = encodeGlb(content);
         if (!glb) return glb.error();
         // No fsync per tile: --resume re-hashes every tile against the manifest before trusting it.

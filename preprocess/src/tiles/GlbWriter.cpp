@@ -15,8 +15,9 @@ namespace {
 class BinBuilder {
 public:
     // Appends a 4-byte aligned buffer view and returns its index.
-    template <class T> int add(const std::vector<T>& data, nlohmann::json& views, int target) {
-        while (bytes_.size() % 4) bytes_.push_back(0);
+    // `align`: 4 for vertex data; property table views are 8-byte aligned (EXT_structural_metadata).
+    template <class T> int add(const std::vector<T>& data, nlohmann::json& views, int target, std::size_t align = 4) {
+        while (bytes_.size() % align) bytes_.push_back(0);
         const std::size_t offset = bytes_.size();
         const auto* p = reinterpret_cast<const std::uint8_t*>(data.data());
         bytes_.insert(bytes_.end(), p, p + data.size() * sizeof(T));
@@ -33,6 +34,38 @@ private:
 
 void putU32(std::vector<std::uint8_t>& out, std::uint32_t v) {
     for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
+}
+
+// EXT_structural_metadata: a schema with one class "feature" (three STRING properties) and property
+// table 0 holding one row per feature id; each string column is a UTF-8 values view plus a UINT32
+// offsets view of count + 1 entries.
+nlohmann::json featureMetadata(const std::vector<GlbContent::FeatureRow>& rows, BinBuilder& bin, nlohmann::json& views) {
+    const auto column = [&](auto field) {
+        std::vector<std::uint8_t> values;
+        std::vector<std::uint32_t> offsets{0};
+        for (const auto& r : rows) {
+            const std::string& text = r.*field;
+            values.insert(values.end(), text.begin(), text.end());
+            offsets.push_back(std::uint32_t(values.size()));
+        }
+        if (values.empty()) values.push_back(0);  // a bufferView holds at least one byte; the offsets say 0
+        const int v = bin.add(values, views, 0, 8);
+        const int o = bin.add(offsets, views, 0, 8);
+        return nlohmann::json{{"values", v}, {"stringOffsets", o}};
+    };
+    nlohmann::json properties = {
+        {"building", {{"type", "STRING"}, {"description", "source id of the building"}}},
+        {"volume", {{"type", "STRING"}, {"description", "source id of the volumetric feature (the building id for its body)"}}},
+        {"class", {{"type", "STRING"}, {"description", "building (body), room, wall, slab, installation or other"}}}};
+    nlohmann::json schema = {{"id", "citylod"},
+                             {"classes", {{"feature", {{"name", "volumetric feature"}, {"properties", properties}}}}}};
+    nlohmann::json table = {{"class", "feature"},
+                            {"count", rows.size()},
+                            {"properties",
+                             {{"building", column(&GlbContent::FeatureRow::building)},
+                              {"volume", column(&GlbContent::FeatureRow::volume)},
+                              {"class", column(&GlbContent::FeatureRow::cls)}}}};
+    return {{"schema", schema}, {"propertyTables", nlohmann::json::array({table})}};
 }
 } // namespace
 
@@ -80,6 +113,9 @@ Result<std::vector<std::uint8_t>> encodeGlb(const GlbContent& c) {
     const int aUv = accessor(bin.add(uv, views, kArrayBuffer), 5126, n, "VEC2");
     const int aFid = accessor(bin.add(fid, views, kArrayBuffer), 5126, n, "SCALAR");
     const int aSem = accessor(bin.add(sem, views, kArrayBuffer), 5126, n, "SCALAR");
+    if (!c.featureRows.empty() && c.featureRows.size() != c.featureCount)
+        return makeError(ErrorCode::Internal, c.name + ": encodeGlb: " + std::to_string(c.featureRows.size()) +
+                                                  " feature rows for featureCount " + std::to_string(c.featureCount));
     int aIdx = 0;
     if (n <= 65535) {
         std::vector<std::uint16_t> idx(m.indices.begin(), m.indices.end());
@@ -91,6 +127,12 @@ Result<std::vector<std::uint8_t>> encodeGlb(const GlbContent& c) {
     nlohmann::json gltf;
     gltf["asset"] = {{"version", "2.0"}, {"generator", "citylod build"}};
     gltf["extensionsUsed"] = {"EXT_mesh_features"};
+    nlohmann::json featureIdSet = {{"featureCount", c.featureCount}, {"attribute", 0}};
+    if (!c.featureRows.empty()) {
+        gltf["extensionsUsed"].push_back("EXT_structural_metadata");
+        gltf["extensions"]["EXT_structural_metadata"] = featureMetadata(c.featureRows, bin, views);
+        featureIdSet["propertyTable"] = 0;
+    }
     nlohmann::json material = {{"name", "atlas"},
                                {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}};
     if (!c.atlasJpeg.empty()) {
@@ -107,7 +149,7 @@ Result<std::vector<std::uint8_t>> encodeGlb(const GlbContent& c) {
         {"indices", aIdx},
         {"material", 0},
         {"mode", 4},
-        {"extensions", {{"EXT_mesh_features", {{"featureIds", {{{"featureCount", c.featureCount}, {"attribute", 0}}}}}}}}};
+        {"extensions", {{"EXT_mesh_features", {{"featureIds", nlohmann::json::array({featureIdSet})}}}}}};
     gltf["meshes"] = {{{"name", c.name}, {"primitives", {prim}}}};
     // The node centre, turned y-up like the positions.
     gltf["nodes"] = {{{"name", c.name}, {"mesh", 0}, {"translation", {c.center.x, c.center.z, -c.center.y}}}};

@@ -9,9 +9,9 @@
 // (x, y, z) -> (x, -z, y), the same convention 3D Tiles uses.
 // Meshopt-compressed buffer views (EXT_meshopt_compression, KHR_meshopt_compression) are decoded with
 // meshoptimizer before any accessor is read (engine/src/core/GltfMeshopt.h says what is checked).
-// Draco (KHR_draco_mesh_compression) is decoded with libdraco only in builds with -DCITYLOD_DRACO=ON
-// (GltfDraco.h), else refused (Error Unsupported, "requires extension ..."). Point and line primitives are skipped with
-// a warning.
+// Draco (KHR_draco_mesh_compression) is decoded with libdraco through the citylod_draco library
+// (GltfDraco.h, DracoCodec.h); built with -DCITYLOD_USE_DRACO=OFF it is refused (Error Unsupported,
+// "requires extension ..."). Point and line primitives are skipped with a warning.
 
 #include "citylod/core/Result.h"
 #include "citylod/core/Scene.h"

@@ -8,9 +8,13 @@
 //     read like any GLB, then RTC_CENTER (feature table, as a JSON array or a binary FLOAT VEC3 reference)
 //     is added to every primitive origin, as the b3dm spec places it after the y-up -> z-up rotation.
 //     Headers of the pre-1.0 layouts (batchLength in the header) are Unsupported with a message;
-//   - "i3dm", "pnts", "cmpt", "vctr", "geom": Unsupported, naming the format (instanced models, point
-//     clouds, composites and vector tiles are not drawn by citylod);
-//   - anything else: InvalidInput "not a glTF, GLB or b3dm tile".
+//   - "cmpt" (Composite, version 1): the inner tiles' lengths are checked against the composite; inner
+//     b3dm, GLB and nested cmpt (at most 8 deep) are read and merged into one scene, inner formats not
+//     drawn are skipped with a Scene::warnings entry naming the inner tile and its format; a composite
+//     with nothing drawable is Unsupported naming them all;
+//   - "i3dm", "pnts", "vctr", "geom": Unsupported, naming the format (instanced models, point clouds and
+//     vector tiles are not drawn by citylod);
+//   - anything else: InvalidInput "not a glTF, GLB, b3dm or cmpt tile".
 // Errors name `name` and the place (e.g. "b3dm header", "feature table JSON").
 
 #include "citylod/core/Result.h"

@@ -12,8 +12,9 @@
 //   - children is an array of objects; content is an object with a string uri; content and contents are
 //     not both present; extensions is an object of objects;
 //   - every entry of extensionsRequired is one citylod understands (see knownRequiredExtensions()),
-//     else Unsupported; implicit tiling, gzip-compressed JSON and more than one content per tile are
-//     Unsupported too;
+//     else Unsupported; gzip-compressed JSON and more than one content per tile are Unsupported too;
+//   - implicit tiling (QUADTREE/OCTREE, subtree files, availability bitstreams) is expanded into explicit
+//     tiles as the file is read, eagerly (engine/src/core/TilesetImplicit.h), within maxNodes;
 //   - external tilesets: a cycle, more than maxExternalDepth nested files, more than maxTileDepth tile
 //     levels or more than maxNodes tiles in total are errors (no hang or stack overflow on hostile input).
 // Deliberately not checked (validator-only concerns; the meaning stays unambiguous for a reader): metadata,

@@ -65,6 +65,28 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+// A scene made ready for the GPU off the GL thread: vertices interleaved, closed features marked for the
+// section caps, images expanded to RGBA with their full mip chain (box filter in linear light, as GL's
+// sRGB mipmap generation does). Making one touches no GL, so streaming workers call Renderer::prepare and
+// the GL thread's Renderer::upload only copies bytes: the 60,000-building district's root tile (567,420
+// triangles, a 1024^2 atlas) cost the render thread 1.1 s when all of this happened there.
+class PreparedModel {
+public:
+    PreparedModel();
+    ~PreparedModel();
+    PreparedModel(PreparedModel&&) noexcept;
+    PreparedModel& operator=(PreparedModel&&) noexcept;
+    // GPU bytes the upload will occupy (vertex and index buffers, textures with mip chains).
+    std::size_t gpuBytes() const;
+
+    struct Impl;
+    Impl& impl() { return *impl_; }
+    const Impl& impl() const { return *impl_; }
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
 class Renderer {
 public:
     static Result<Renderer> create();
@@ -74,6 +96,10 @@ public:
 
     // Uploads a scene. Materials whose texture is empty draw flat (the reader already warned).
     GpuModel upload(const Scene& scene) const;
+    // The CPU half of upload(scene): any thread, no GL context needed.
+    static PreparedModel prepare(const Scene& scene);
+    // The GL half: creates buffers and textures from a prepared scene (GL thread).
+    GpuModel upload(PreparedModel&& prepared) const;
 
     void beginFrame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings);
     void draw(const GpuModel& model);

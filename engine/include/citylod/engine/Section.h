@@ -41,6 +41,18 @@ std::vector<Plane> sectionBoxPlanes(const Box3& box);
 // Adds a plane; an error when six are already there.
 Result<void> addSectionPlane(SectionState& state, const Plane& plane);
 
+// Planes and boxes may be given relative to an origin instead of the world origin (citylod render
+// --section-origin), because a tileset's world origin is wherever its builder put it (citylod's builds:
+// the model's lowest south-west corner; foreign tilesets: anywhere). The text is
+//   "world"   (0, 0, 0): planes as given, in world metres;
+//   "center"  x and y of the centre of `bounds`, z of their bottom (the ground), so plane:0,0,-1,4
+//             keeps everything below 4 m above the model's base and plane:1,0,0,0 cuts through the middle;
+//   "x,y,z"   a point in world metres.
+// Errors: anything else (InvalidInput, naming the text); "center" with empty bounds.
+Result<glm::dvec3> parseSectionOrigin(std::string_view text, const Box3& bounds);
+// The plane n·(x - origin) + d = 0, written in world terms: n·x + (d - n·origin) = 0.
+Plane planeFromOrigin(const Plane& relative, const glm::dvec3& origin);
+
 // Where a bounding volume lies relative to one section plane.
 enum class PlaneSide : std::uint8_t { Kept, Cut, Crossing };
 PlaneSide classify(const Plane& plane, const Sphere& sphere);

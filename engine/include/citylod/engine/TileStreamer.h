@@ -39,10 +39,24 @@ namespace citylod {
 // Worker side: node index -> decoded content. Must be safe to call from several threads at once.
 using TileDecoder = std::function<Result<Scene>(std::uint32_t node)>;
 
+// What an uploader made of a decoded scene on the worker thread (its own subclass).
+struct PreparedTile {
+    virtual ~PreparedTile() = default;
+};
+
 // Render-thread side: makes decoded content drawable and releases it again.
 class TileUploader {
 public:
     virtual ~TileUploader() = default;
+    // Worker thread, after a successful decode (no GL; called from several workers at once): the CPU part
+    // of the upload, e.g. interleaving vertices and building mip chains, so the render thread's per-frame
+    // budget is spent copying only. nullptr (the default) hands the scene itself to upload().
+    virtual std::unique_ptr<PreparedTile> prepare(std::uint32_t /*node*/, const Scene& /*scene*/) { return nullptr; }
+    // Render thread: uploads what prepare() returned (only called with a non-null one).
+    virtual Result<std::size_t> uploadPrepared(std::uint32_t node, std::unique_ptr<PreparedTile> prepared) {
+        (void)prepared;
+        return makeError(ErrorCode::Internal, "tile " + std::to_string(node) + ": uploader prepared nothing");
+    }
     // Returns the bytes the node now occupies (GPU memory), or an Error (the node becomes Failed).
     virtual Result<std::size_t> upload(std::uint32_t node, Scene&& scene) = 0;
     // Frees what upload() created for the node.
@@ -108,6 +122,7 @@ private:
     struct Decoded {
         std::uint32_t node;
         Result<Scene> scene;
+        std::unique_ptr<PreparedTile> prepared;  // when set, the scene was released on the worker
     };
     void workerLoop(std::stop_token stop);
     void evict();

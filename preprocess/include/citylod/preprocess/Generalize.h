@@ -14,6 +14,7 @@
 #include "citylod/preprocess/Hlod.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <span>
@@ -184,6 +185,109 @@ Result<CellBlockResult> cellBlock(const FootprintPolygon& cell, std::span<const 
                                   std::span<const CellBlockBuilding> buildings, const CellBlockOptions& options = {});
 
 // ---------------------------------------------------------------------------------------------------
+// Roof primitives (seed 003, Kada: cell decomposition and primitive instancing) for single buildings:
+//   1. facade planes (§4.3): wall elements (coplanar facade triangles) are merged greedily into buffers
+//      no thicker than the generalisation distance g; each buffer gives the averaged plane of its parallel
+//      members, weighted by area; planes whose importance (m² of parallel members) is below g² are dropped
+//   2. snapping (§4.3): in order of importance, a plane within 30° of a more important one is made parallel
+//      to it, within 10° of its normal plus 90° rectangular to it (rotated about its members' centroid);
+//      a plane then parallel to and closer than g to a more important one is dropped
+//   3. cell decomposition (§4.4): a box twice the footprint's box is cut by every plane into convex cells;
+//      a cell is a building cell when at least 50 % of its area lies inside the ground plan
+//   4. primitive matching (§6.2): per building cell, flat, shed (rising from any edge), gabled (quads: ridge
+//      between two opposite edges) and hipped (equal slopes from every edge) are fitted to roof samples
+//      (height and normal of the top surface on a grid); the shape with the highest share of samples whose
+//      normal is within 10° of the primitive's wins; near ties (within 5 %) go to the lower RMS height error
+//      and, within 5 cm of it, to the simpler shape
+//   5. the union of the cells' prisms under their roofs as one closed, consistently oriented mesh; flat
+//      neighbours closer in height than g/2 are levelled to their area-weighted mean, and four cells whose
+//      roofs alternate high-low-high-low at a corner become flat at one height (else the two high cells
+//      would touch along a vertical edge, which is not a 2-manifold)
+// Simplified, stated: the parameters of a primitive (eave height, slope) are fitted by least squares, not
+// searched exhaustively; buffers grow from the most important element one element at a time; the overlap
+// is exact (Clipper), the roof comparison sampled; connecting primitives, neighbour rules, multiple
+// primitive matching (§6.3) and typification (§6.4) are not implemented: each cell gets its own roof and
+// height steps between cells become walls.
+
+struct RoofPrimitiveOptions {
+    double distance = 2.0;            // generalisation distance g, metres (> 0)
+    double parallelDegrees = 30.0;    // §4.3: snap to parallel below this angle
+    double rightAngleDegrees = 10.0;  // §4.3: snap to a right angle within this of 90°
+    double facadeTiltDegrees = 10.0;  // a triangle whose normal is within this of horizontal is a facade element
+    double overlap = 0.5;             // §4.4: building cell when this share of it lies in the ground plan
+    double slopeDegrees = 10.0;       // §6.2: a sample agrees with a primitive when the normals differ less
+    double sampleSpacing = 0.0;       // roof samples, metres; 0: clamp(g / 4, 0.25 m, 1 m)
+};
+
+struct FacadePlane {
+    glm::dvec2 normal{1.0, 0.0};  // unit, horizontal (the plane is vertical)
+    double offset = 0.0;          // the plane: dot(normal, p) = offset, metres
+    glm::dvec2 centroid{0.0};     // area-weighted centroid of the parallel facade elements in its buffer
+    double importance = 0.0;      // m² of those elements
+};
+
+// Steps 1 (facadePlanes, most important first) and 2 (snapFacadePlanes, in place). Both need g > 0.
+std::vector<FacadePlane> facadePlanes(const NodeMesh& building, const RoofPrimitiveOptions& options = {});
+void snapFacadePlanes(std::vector<FacadePlane>& planes, const RoofPrimitiveOptions& options = {});
+
+struct GroundCell {
+    std::vector<glm::dvec2> polygon;  // convex, counter-clockwise seen from above, metres
+    double overlap = 0.0;             // area(cell ∩ ground plan) / area(cell)
+    bool building = false;            // overlap >= options.overlap
+};
+
+// Step 3. The ground plan is the union of the building's non-vertical triangles projected on z = 0.
+// Empty when the building has no such triangles.
+std::vector<GroundCell> decomposeGroundPlan(const NodeMesh& building, std::span<const FacadePlane> planes,
+                                            const RoofPrimitiveOptions& options = {});
+
+enum class RoofPrimitive : std::uint8_t { Flat, Shed, Gabled, Hipped };
+const char* roofPrimitiveName(RoofPrimitive primitive);  // "flat", "shed", "gabled", "hipped"
+
+struct RoofSample {
+    glm::dvec2 position{0.0};
+    double z = 0.0;                 // height of the top surface there
+    glm::dvec3 normal{0, 0, 1};     // its unit normal, pointing up
+};
+
+// Top surface of `building` on a grid of `spacing` metres aligned with the cell's longest edge, at the
+// grid points inside `cell` (convex, counter-clockwise) that some non-vertical triangle covers.
+std::vector<RoofSample> sampleRoof(const NodeMesh& building, std::span<const glm::dvec2> cell, double spacing);
+
+struct RoofMatch {
+    RoofPrimitive type = RoofPrimitive::Flat;
+    // The cell edges the roof rises from (edge i runs from polygon[i] to polygon[i+1]): none (flat), one
+    // (shed), two opposite ones (gabled) or all (hipped). The roof height at p is
+    // eaveZ + slope · min over these edges of the distance from p to the edge's line.
+    std::vector<int> eaveEdges;
+    double eaveZ = 0.0;        // absolute height of the eaves, metres
+    double slope = 0.0;        // rise per metre (tan of the pitch), >= 0
+    double slopeScore = 0.0;   // share of samples within slopeDegrees of the primitive's normal
+    double rmsHeight = 0.0;    // RMS height difference over the samples, metres
+    double heightAt(std::span<const glm::dvec2> cell, glm::dvec2 p) const;
+};
+
+// Step 4 for one cell. Without samples the cell gets a flat roof at groundZ + 3 m (score 0). Eaves stay at
+// least 0.5 m above groundZ.
+RoofMatch matchRoofPrimitive(std::span<const glm::dvec2> cell, std::span<const RoofSample> samples, double groundZ,
+                             const RoofPrimitiveOptions& options = {});
+
+struct RoofGeneralization {
+    NodeMesh mesh;                   // closed, consistently outward oriented; Wall / Roof / Ground classes
+    std::vector<FacadePlane> planes; // after snapping
+    std::vector<GroundCell> cells;   // the whole decomposition
+    std::vector<int> buildingCells;  // indices into cells
+    std::vector<RoofMatch> roofs;    // one per building cell
+    double groundZ = 0.0;            // lowest vertex of the input
+};
+
+// Steps 1-5 for one building (every triangle of `building`; the output's feature id is its first
+// vertex's). InvalidInput when g <= 0 or the building has no non-vertical triangle; a building whose
+// decomposition keeps no cell falls back to one cell, its ground plan's bounding rectangle along its main
+// axes.
+Result<RoofGeneralization> roofPrimitiveGeneralize(const NodeMesh& building, const RoofPrimitiveOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------------
 // Named HLOD operators (HlodOptions::operators, `citylod build --operator`). A spec is `name[:parameter]`:
 //   conflate+qem      the default: union, small-triangle conflation, QEM to the budget (Operators.cpp)
 //   morphology[:t]    closing of the children's union by E(t) (fast backend, grid step t/2), then QEM
@@ -196,6 +300,9 @@ Result<CellBlockResult> cellBlock(const FootprintPolygon& cell, std::span<const 
 //   cellblock         the node's road cell as a block (cellBlock), outliers and landmarks apart as their own
 //                     QEM-simplified meshes; needs the clustering (context), and falls back to conflate+qem
 //                     where a node has no road cell (the root, unbounded face, trees built without roads)
+//   roof[:g]          roof primitives per building (roofPrimitiveGeneralize, feature ids split the children's
+//                     union into buildings), g default 2^level m; a building whose result is not closed keeps
+//                     its input triangles
 struct GeneralizeContext {
     const ClusteringResult* clustering = nullptr;  // must outlive the operators
 };

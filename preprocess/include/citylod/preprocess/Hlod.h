@@ -35,6 +35,10 @@ struct MeshPatch {
     // Drawn flat in the texture's mean colour: set where simplification joined corners of different source
     // surfaces into one triangle, whose UVs then come from unrelated parametrisations (stretched garbage).
     bool flatMean = false;
+    // The volumetric feature of the source surface within its building (sectionFeatureOf: an index into
+    // Building::volumes for rooms, wall elements, slabs, furniture; -1 for the building body). Tiles give
+    // each volume its own feature id (assignTileFeatures, TileWriter.h) so caps and profiles see it alone.
+    int volume = -1;
 };
 
 // An indexed triangle mesh with per-vertex attributes; every attribute vector has positions.size() entries.
@@ -101,6 +105,9 @@ struct HlodOptions {
     double maxSimplifyError = 0.02;
     bool lockBorders = true;           // meshopt_SimplifyLockBorder: open borders stay where they are
     std::size_t errorSamples = 2048;   // Hausdorff sample points per side
+    // Most triangles a parent keeps (0: no bound); beyond it the default operator leaves out its smallest
+    // buildings (FeatureBudget.h). `citylod build` sets it from tau: nodeTriangleCap(tau).
+    std::size_t maxNodeTriangles = 0;
     // Operators by level; levels not listed use defaultOperator(options).
     std::map<int, Operator> operators;
 };

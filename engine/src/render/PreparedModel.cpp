@@ -1,0 +1,139 @@
+// Renderer::prepare: the CPU half of an upload (no GL), so tile streaming workers do it and the render
+// thread only copies bytes into buffers and textures. See PreparedModel in citylod/engine/Renderer.h.
+#include "GpuModelImpl.h"
+
+#include "citylod/engine/Section.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace citylod {
+
+PreparedModel::PreparedModel() : impl_(std::make_unique<Impl>()) {}
+PreparedModel::~PreparedModel() = default;
+PreparedModel::PreparedModel(PreparedModel&&) noexcept = default;
+PreparedModel& PreparedModel::operator=(PreparedModel&&) noexcept = default;
+std::size_t PreparedModel::gpuBytes() const { return impl_->bytes; }
+
+namespace {
+
+// sRGB transfer function (IEC 61966-2-1) in both directions, by table: 256 entries to linear, 4096 back.
+struct SrgbTables {
+    std::array<float, 256> toLinear{};
+    std::array<std::uint8_t, 4096> fromLinear{};
+    SrgbTables() {
+        for (int i = 0; i < 256; ++i) {
+            const double c = i / 255.0;
+            toLinear[std::size_t(i)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+        }
+        for (int i = 0; i < 4096; ++i) {
+            const double l = (i + 0.5) / 4096.0;
+            const double c = l <= 0.0031308 ? l * 12.92 : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
+            fromLinear[std::size_t(i)] = std::uint8_t(std::clamp(std::lround(c * 255.0), 0L, 255L));
+        }
+    }
+};
+const SrgbTables& srgb() {
+    static const SrgbTables tables;
+    return tables;
+}
+
+Image toRgba(const Image& image) {
+    if (image.channels == 4) return image;
+    Image rgba = makeImage(image.width, image.height, 4, 255);
+    const std::size_t n = std::size_t(image.width) * image.height;
+    const std::uint8_t* s = image.pixels.data();
+    std::uint8_t* d = rgba.pixels.data();
+    for (std::size_t i = 0; i < n; ++i, s += image.channels, d += 4) {
+        if (image.channels >= 3) {
+            d[0] = s[0]; d[1] = s[1]; d[2] = s[2];
+        } else {
+            d[0] = d[1] = d[2] = s[0];
+            if (image.channels == 2) d[3] = s[1];
+        }
+    }
+    return rgba;
+}
+
+Image halve(const Image& src) {
+    const SrgbTables& t = srgb();
+    const int w = std::max(1, src.width / 2), h = std::max(1, src.height / 2);
+    Image dst = makeImage(w, h, 4);
+    for (int y = 0; y < h; ++y) {
+        const int y0 = std::min(2 * y, src.height - 1), y1 = std::min(2 * y + 1, src.height - 1);
+        for (int x = 0; x < w; ++x) {
+            const int x0 = std::min(2 * x, src.width - 1), x1 = std::min(2 * x + 1, src.width - 1);
+            const std::uint8_t* p[4] = {src.at(x0, y0), src.at(x1, y0), src.at(x0, y1), src.at(x1, y1)};
+            std::uint8_t* d = dst.at(x, y);
+            for (int c = 0; c < 3; ++c) {
+                const float l = 0.25f * (t.toLinear[p[0][c]] + t.toLinear[p[1][c]] + t.toLinear[p[2][c]] + t.toLinear[p[3][c]]);
+                d[c] = t.fromLinear[std::size_t(std::clamp(int(l * 4096.0f), 0, 4095))];
+            }
+            d[3] = std::uint8_t((p[0][3] + p[1][3] + p[2][3] + p[3][3] + 2) / 4);
+        }
+    }
+    return dst;
+}
+
+} // namespace
+
+std::vector<Image> srgbMipChain(const Image& image) {
+    std::vector<Image> levels;
+    if (image.empty()) return levels;
+    levels.push_back(toRgba(image));
+    while (levels.back().width > 1 || levels.back().height > 1) levels.push_back(halve(levels.back()));
+    return levels;
+}
+
+PreparedModel Renderer::prepare(const Scene& scene) {
+    PreparedModel prepared;
+    auto& m = prepared.impl();
+    std::vector<int> textureSlot(scene.textures.size(), -1);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        if (scene.textures[i].image.empty()) continue;
+        textureSlot[i] = int(m.textures.size());
+        m.textures.push_back(srgbMipChain(scene.textures[i].image));
+        for (const Image& level : m.textures.back()) m.bytes += level.byteSize();
+    }
+    const CapabilityReport closed = closedFeatureVertices(scene);
+    m.closedFeatures = closed.closedFeatures;
+    m.openFeatures = closed.openFeatures;
+    for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
+        const MeshPrimitive& p = scene.primitives[pi];
+        if (p.indices.empty() || p.positions.empty()) continue;
+        PreparedPrimitive g;
+        g.interleaved.resize(p.positions.size() * 10);
+        float* out = g.interleaved.data();
+        for (std::size_t i = 0; i < p.positions.size(); ++i, out += 10) {
+            const glm::vec3 n = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
+            const glm::vec2 uv = i < p.uvs.size() ? p.uvs[i] : glm::vec2(0.0f);
+            const std::uint8_t capable = closed.capable[pi][i];
+            g.anyCapable = g.anyCapable || capable != kCapOpen;
+            g.anyInward = g.anyInward || capable == kCapInward;
+            out[0] = p.positions[i].x; out[1] = p.positions[i].y; out[2] = p.positions[i].z;
+            out[3] = n.x; out[4] = n.y; out[5] = n.z;
+            out[6] = uv.x; out[7] = uv.y;
+            out[8] = i < p.semantics.size() ? float(p.semantics[i]) : 0.0f;
+            out[9] = float(capable);
+        }
+        g.indices = p.indices;
+        g.origin = p.origin;
+        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
+            const SceneMaterial& mat = scene.materials[std::size_t(p.material)];
+            g.baseColor = mat.baseColor;
+            g.doubleSided = mat.doubleSided;
+            if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty())
+                g.texture = textureSlot[std::size_t(mat.texture)];
+        } else {
+            g.baseColor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+        }
+        g.triangles = p.triangleCount();
+        m.bytes += g.interleaved.size() * sizeof(float) + g.indices.size() * sizeof(std::uint32_t);
+        m.primitives.push_back(std::move(g));
+    }
+    m.bounds = scene.bounds;
+    return prepared;
+}
+
+} // namespace citylod

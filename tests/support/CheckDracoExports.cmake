@@ -1,0 +1,21 @@
+# ctest DracoCodecExportsOnlyItsInterface: cmake -DLIB=<libcitylod_draco.so> -DNM=<nm> -P CheckDracoExports.cmake
+# citylod_draco links libdraco.a, which carries its own copy of tinygltf; if any of its symbols (or draco's)
+# were exported they could bind against libtinygltf's in the same process (see engine/src/core/DracoCodec.h).
+# Fails unless the dynamic symbol table defines decodeMesh and encodeMesh and nothing of draco or tinygltf.
+execute_process(COMMAND "${NM}" -D --defined-only -C "${LIB}" OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${LIB}")
+endif()
+foreach(needed "citylod::dracocodec::decodeMesh" "citylod::dracocodec::encodeMesh")
+  string(FIND "${syms}" "${needed}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${LIB} does not export ${needed}:\n${syms}")
+  endif()
+endforeach()
+string(REGEX MATCHALL "[^\n]*(tinygltf|draco::|Eigen::)[^\n]*" leaked "${syms}")
+if(leaked)
+  list(LENGTH leaked n)
+  list(GET leaked 0 first)
+  message(FATAL_ERROR "${LIB} exports ${n} libdraco/tinygltf symbols, e.g. ${first}")
+endif()
+message(STATUS "${LIB}: exports only citylod::dracocodec")
