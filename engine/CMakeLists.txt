@@ -64,6 +64,7 @@ add_library(citylod_engine
   src/render/Section.cpp
   src/render/SectionCaps.cpp
   src/render/SectionPick.cpp
+  src/render/SectionGizmo.cpp
   src/render/Stats.cpp
   src/lod/ViewState.cpp
   src/lod/LodTree.cpp

@@ -28,7 +28,7 @@ citylod_test_suite(citylod_unit_tests LABEL unit
   SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
           unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp
-          unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_section_pick.cpp unit/test_geodesy.cpp
+          unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_section_pick.cpp unit/test_section_gizmo.cpp unit/test_geodesy.cpp
           unit/test_bench.cpp unit/test_gltf_draco.cpp unit/test_tileset_implicit.cpp
   LIBS citylod::engine citylod::bench nlohmann_json::nlohmann_json)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)

@@ -214,6 +214,19 @@ TEST(InteropForeign, ImplicitTilingSamplesRender) {
     EXPECT_NE(g.err.find("gzip-compressed tileset JSON is not supported"), std::string::npos) << g.err;
 }
 
+TEST(InteropForeign, InspectCountsTilesAsTheRuntimeReadsThem) {
+    // `citylod inspect` goes through the runtime's reader: the sparse implicit quadtree has 63 available
+    // tiles (the sample's subtree says so in its availableCount fields) although its tileset.json holds one.
+    CITYLOD_REQUIRE_SHARED_FILE(root, "conformance/3dtiles-validator/Samples");
+    auto r = runCli({"inspect", root + "/SparseImplicitQuadtree/tileset.json"});
+    ASSERT_EQ(r.exitCode, 0) << r.out << r.err;
+    EXPECT_NE(r.out.find(": 63 tiles"), std::string::npos) << r.out;
+    // A malformed tileset gets the reader's error and exit 2.
+    auto bad = runCli({"inspect", root + "/TilesetGzipped/tileset.json"});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("gzip-compressed"), std::string::npos) << bad.err;
+}
+
 namespace {
 
 // GLB container: JSON chunk (space-padded) and BIN chunk (bin must be 4-byte aligned).

@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <regex>
@@ -152,6 +153,101 @@ TEST(CliSection, CutOpenTilesetWithInteriorsShowsRoomAndWallCaps) {
     EXPECT_GT(walls, 100u) << "walls, slabs and buildings without interiors cut (red caps)";
     EXPECT_LT(countNear(*b, kRoomCap[0], kRoomCap[1], kRoomCap[2]), 20u) << "no cap colours without a section";
     EXPECT_LT(countNear(*b, kWallCap[0], kWallCap[1], kWallCap[2]), 20u);
+}
+
+// `render --section-handles` draws the viewer's handles over the image (SectionGizmo.h): two planes
+// through the builtin boxes, the second highlighted, show both handle colours; the same cut without the
+// flag shows neither (the boxes, caps and sky have no such colours), and a box shows its edges. Handle
+// colours (linear) as the line shader writes them (pow 1/2.2): cyan (0.02, 0.55, 1) -> (43, 194, 255),
+// amber (1, 0.6, 0) -> (255, 202, 0). Counts, not exact pixels: a 1-pixel line on 320x240 gives hundreds
+// (measured: 164 cyan and 426 amber for the planes, 616 and 365 for the box).
+TEST(CliSection, RenderDrawsSectionHandles) {
+    const fs::path dir = processScratchDir("cli_section_handles");
+    fs::create_directories(dir);
+    const auto render = [&](std::vector<std::string> extra, const std::string& name) {
+        std::vector<std::string> a = {"render", "builtin:boxes", "--width", "320", "--height", "240", "-o",
+                                      (dir / name).string()};
+        a.insert(a.end(), extra.begin(), extra.end());
+        return runCitylod(a, glContextOptions());
+    };
+    // Planes x = 0 (keeps x >= 0) and z = 2 (keeps below) seen from the south-east; the box from closer.
+    const std::vector<std::string> planes = {"--camera", "35,-45,30,0,0,2", "--section", "plane:1,0,0,0",
+                                             "--section", "plane:0,0,-1,2"};
+    auto plain = render(planes, "plain.png");
+    ASSERT_EQ(plain.exitCode, 0) << plain.err;
+    std::vector<std::string> withHandles = planes;
+    withHandles.insert(withHandles.end(), {"--section-handles", "--section-highlight", "2"});
+    auto handles = render(withHandles, "handles.png");
+    ASSERT_EQ(handles.exitCode, 0) << handles.err;
+    auto box = render({"--camera", "14,-18,12,0,0,1.5", "--section-box", "-5,-5,0,5,5,3", "--section-handles",
+                       "--section-highlight", "5"},
+                      "box.png");
+    ASSERT_EQ(box.exitCode, 0) << box.err;
+
+    auto a = loadImage(dir / "plain.png", 4), b = loadImage(dir / "handles.png", 4), c = loadImage(dir / "box.png", 4);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok());
+    const std::size_t cyanPlain = countNear(*a, 43, 194, 255), amberPlain = countNear(*a, 255, 202, 0);
+    const std::size_t cyan = countNear(*b, 43, 194, 255), amber = countNear(*b, 255, 202, 0);
+    const std::size_t cyanBox = countNear(*c, 43, 194, 255), amberBox = countNear(*c, 255, 202, 0);
+    std::printf("handle pixels: plain cyan %zu amber %zu; handles cyan %zu amber %zu; box cyan %zu amber %zu\n",
+                cyanPlain, amberPlain, cyan, amber, cyanBox, amberBox);
+    EXPECT_LT(cyanPlain, 5u) << "no handle colour without --section-handles";
+    EXPECT_LT(amberPlain, 5u);
+    EXPECT_GT(cyan, 120u) << "plane 1's outline and arrow";
+    EXPECT_GT(amber, 250u) << "plane 2 (highlighted)";
+    EXPECT_GT(cyanBox, 400u) << "the box's edges and face marks";
+    EXPECT_GT(amberBox, 200u) << "the highlighted top face (+z): its outline and mark";
+
+    expectBadInput(runCitylod({"render", "builtin:boxes", "--section", "plane:1,0,0,0", "--section-handles",
+                               "--section-highlight", "2", "-o", "x.png"}),
+                   "expected 1 to 1");
+    expectBadInput(runCitylod({"render", "builtin:boxes", "--section", "plane:1,0,0,0", "--section-highlight", "1", "-o",
+                               "x.png"}),
+                   "needs --section-handles");
+}
+
+namespace {
+// Rows of a tile's EXT_structural_metadata property table (its feature count), from the GLB's JSON chunk.
+std::size_t featureRowsOf(const fs::path& glb) {
+    auto bytes = readFileBytes(glb);
+    EXPECT_TRUE(bytes.ok()) << glb;
+    if (!bytes || bytes->size() < 20) return 0;
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes->data() + 12, 4);
+    const auto json = nlohmann::json::parse(bytes->begin() + 20, bytes->begin() + 20 + length);
+    return json["extensions"]["EXT_structural_metadata"]["propertyTables"][0]["count"].get<std::size_t>();
+}
+} // namespace
+
+// Level-1 parents (the tiles right above the leaves) keep per-volume feature ids when conflation and QEM
+// left every volume closed, which they do on generated interiors: each such tile has exactly as many
+// features as its leaf children together (one per building body, room, wall element and slab), not one
+// per building; the building with interiors makes the sum larger than the child count.
+TEST(CliSection, LevelOneTilesKeepPerVolumeFeatureIds) {
+    const fs::path& tiles = interiorsTileset();
+    auto bytes = readFileBytes(tiles / "tileset.json");
+    ASSERT_TRUE(bytes.ok());
+    const auto doc = nlohmann::json::parse(bytes->begin(), bytes->end());
+    std::size_t parents = 0, volumesAboveBuildings = 0;
+    std::vector<const nlohmann::json*> stack{&doc["root"]};
+    while (!stack.empty()) {
+        const nlohmann::json& t = *stack.back();
+        stack.pop_back();
+        if (!t.contains("children")) continue;
+        bool leafChildren = true;
+        for (const auto& k : t["children"]) {
+            leafChildren = leafChildren && !k.contains("children");
+            stack.push_back(&k);
+        }
+        if (!leafChildren || !t.contains("content")) continue;
+        std::size_t sum = 0;
+        for (const auto& k : t["children"]) sum += featureRowsOf(tiles / k["content"]["uri"].get<std::string>());
+        EXPECT_EQ(featureRowsOf(tiles / t["content"]["uri"].get<std::string>()), sum) << t["content"]["uri"];
+        volumesAboveBuildings += sum - t["children"].size();
+        ++parents;
+    }
+    EXPECT_GT(parents, 0u);
+    EXPECT_GT(volumesAboveBuildings, 10u) << "the district has buildings with interiors";
 }
 
 TEST(CliSection, BadSectionOriginIsBadInput) {

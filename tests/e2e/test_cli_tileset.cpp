@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -89,14 +91,25 @@ TEST(CliTileset, PathThenImageSequence) {
     auto text = readFileBytes(path);
     ASSERT_TRUE(text.ok());
     EXPECT_NE(std::string(text->begin(), text->end()).find("citylod-camera-path"), std::string::npos);
+    const fs::path log = fs::path(testOutputDir()) / "cli-tileset-frames.csv";
     auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--frames", "4", "--width", "160",
-                         "--height", "120", "--out", frames.string()});
+                         "--height", "120", "--out", frames.string(), "--frame-log", log.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.out.find("frame time"), std::string::npos) << r.out;
     for (int i = 0; i < 4; ++i) {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d.png", i);
         EXPECT_TRUE(fs::exists(frames / name)) << name;
+    }
+    // The frame log: a header and one row per frame, frame numbers in order, 13 columns each.
+    auto csv = readFileBytes(log);
+    ASSERT_TRUE(csv.ok());
+    const auto rows = lines(std::string(csv->begin(), csv->end()));
+    ASSERT_EQ(rows.size(), 5u);
+    EXPECT_EQ(rows[0].rfind("frame,path_s,wall_ms,", 0), 0u) << rows[0];
+    for (int i = 1; i < 5; ++i) {
+        EXPECT_EQ(rows[std::size_t(i)].rfind(std::to_string(i - 1) + ",", 0), 0u) << rows[std::size_t(i)];
+        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 12) << rows[std::size_t(i)];
     }
 }
 

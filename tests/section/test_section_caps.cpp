@@ -5,6 +5,7 @@
 #include "SectionScenes.h"
 #include "citylod/engine/Renderer.h"
 #include "citylod/engine/Section.h"
+#include "citylod/engine/SectionGizmo.h"
 #include "gl/Framebuffer.h"
 
 #include <gtest/gtest.h>
@@ -36,6 +37,11 @@ Shot render(const Scene& scene, const Camera& camera, const SectionState& sectio
     renderer->draw(model);
     const GpuModel* const models[] = {&model};
     EXPECT_TRUE(renderer->drawSectionCaps(models).ok());
+    if (section.handles) {  // as TilesetView::frame and citylod render draw them, over the model's bounds
+        Box3 bounds = scene.bounds;
+        for (const MeshPrimitive& p : scene.primitives) bounds.extend(p.bounds);
+        for (const HandleLines& h : sectionHandleLines(section, bounds)) renderer->drawLines(h.segments, h.color, true);
+    }
     shot.stats = renderer->endFrame();
     shot.image = fb->readPixels();
     return shot;
@@ -75,6 +81,16 @@ glm::ivec3 srgb(const glm::vec3& linear) {
     if (glm::all(glm::lessThanEqual(glm::abs(got - want), glm::ivec3(tol)))) return ::testing::AssertionSuccess();
     return ::testing::AssertionFailure() << "pixel (" << px.x << "," << px.y << ") is " << got.x << "," << got.y << ","
                                          << got.z << ", expected " << want.x << "," << want.y << "," << want.z;
+}
+
+// True when a pixel within one of `px` has the colour (a 1-pixel line may round to the next pixel).
+bool colourAround(const Image& img, glm::ivec2 px, const glm::ivec3& want, int tol = 6) {
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const glm::ivec2 q = glm::clamp(px + glm::ivec2(dx, dy), glm::ivec2(0), glm::ivec2(kW - 1, kH - 1));
+            if (colourNear(img, q, want, tol)) return true;
+        }
+    return false;
 }
 
 SectionState plainSection(std::vector<Plane> planes) {
@@ -176,4 +192,29 @@ TEST(SectionCaps, TwoPlanesAndBoxMatchGolden) {
     const Shot c = render(buildingWithRoom(), cam, b);
     EXPECT_GE(c.stats.sectionCaps, 3u);  // the planes that cross the building
     EXPECT_TRUE(citylod::test::matchesGolden(c.image, "section_box", tol));
+}
+
+// Drawn handles (SectionGizmo.h) land where their geometry projects: the plane x = 0 cut through the
+// building's bounds (|y| <= 6, 0 <= z <= 8) is outlined in cyan along the cap's rim (checked at the
+// projected midpoints of its top, left and right edges), drawn over the cap although the outline lies
+// exactly on the clipping plane (overlay lines are not clipped), and on the sky side of the silhouette too
+// (the sky, drawn last at the far plane, must not paint over them); highlighted it is amber; without
+// handles neither colour is there. The cap inside the rim keeps its room colour.
+TEST(SectionCaps, HandlesAreDrawnWhereTheOutlineProjects) {
+    CITYLOD_REQUIRE_GL();
+    const Camera cam = frontCamera();
+    SectionState section = plainSection({Plane{{1, 0, 0}, 0.0}});
+    const Shot plain = render(buildingWithRoom(), cam, section);
+    section.handles = true;
+    const Shot handles = render(buildingWithRoom(), cam, section);
+    section.activeHandle = 0;
+    const Shot active = render(buildingWithRoom(), cam, section);
+    ASSERT_FALSE(plain.image.empty() || handles.image.empty() || active.image.empty());
+    for (const glm::dvec3 p : {glm::dvec3(0, 0, 8), glm::dvec3(0, -6, 4), glm::dvec3(0, 6, 4)}) {
+        const glm::ivec2 px = project(cam, p);
+        EXPECT_TRUE(colourAround(handles.image, px, srgb(kHandleColor))) << "outline at " << px.x << "," << px.y;
+        EXPECT_TRUE(colourAround(active.image, px, srgb(kActiveHandleColor))) << "highlighted at " << px.x << "," << px.y;
+        EXPECT_FALSE(colourAround(plain.image, px, srgb(kHandleColor)));
+    }
+    EXPECT_TRUE(colourNear(handles.image, project(cam, {0, 2.5, 2.5}), srgb(capColor(SemanticClass::Room))));
 }

@@ -28,6 +28,7 @@ bool SectionControls::key(int k) {
     case GLFW_KEY_B: mode = mode == 2 ? 1 : 2; return true;
     case GLFW_KEY_C: caps = !caps; return true;
     case GLFW_KEY_H: hatching = !hatching; return true;
+    case GLFW_KEY_G: handles = !handles; return true;
     case GLFW_KEY_N:
         if (planes.size() < std::size_t(kMaxSectionPlanes)) {
             planes.push_back(PlaneControl{p.azimuthDeg + 90.0f, 0.0f, 0.0f});
@@ -98,6 +99,18 @@ bool SectionControls::mouseDown(const Ray& ray, int button, int mods) {
     return true;
 }
 
+void SectionControls::hover(const Ray& ray) {
+    hovered_ = -1;
+    if (mode == 2) {
+        Box3 box;
+        box.min = center + glm::dvec3(boxMin);
+        box.max = center + glm::dvec3(boxMax);
+        if (const auto hit = intersectBox(ray, box)) hovered_ = hit->face;
+    } else if (mode == 1) {
+        if (const auto hit = pickSectionPlane(ray, state().planes, bounds, double(extent) * 0.05)) hovered_ = hit->plane;
+    }
+}
+
 void SectionControls::mouseMove(const Ray& ray, double dx, double dy) {
     if (drag_.kind == DragKind::BoxFace) {
         const int axis = drag_.index / 2;
@@ -129,6 +142,8 @@ void SectionControls::panel() {
     ImGui::Checkbox("caps (C)", &caps);
     ImGui::SameLine();
     ImGui::Checkbox("hatch (H)", &hatching);
+    ImGui::SameLine();
+    ImGui::Checkbox("handles (G)", &handles);
     if (mode == 1) {
         for (std::size_t i = 0; i < planes.size(); ++i) {
             ImGui::PushID(int(i));
@@ -157,13 +172,20 @@ SectionState SectionControls::state() const {
     SectionState s;
     s.caps = caps;
     s.hatching = hatching;
+    s.handles = handles;
+    // The highlighted handle: the one being dragged, else the one under the cursor, else (planes) the
+    // selected plane, so the keys' target is visible too.
+    const int active = drag_.kind != DragKind::None ? drag_.index : hovered_;
     if (mode == 1) {
         for (const PlaneControl& p : planes) s.planes.push_back(planeFromAngles(p.azimuthDeg, p.tiltDeg, p.offset, center));
+        s.activeHandle = active >= 0 ? active : selected;
     } else if (mode == 2) {
         Box3 b;
         b.min = center + glm::dvec3(boxMin);
         b.max = center + glm::dvec3(boxMax);
         s.planes = sectionBoxPlanes(b);
+        s.box = b;
+        s.activeHandle = active;
     }
     return s;
 }

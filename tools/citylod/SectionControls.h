@@ -2,7 +2,9 @@
 // Section controls of the viewer: planes given by azimuth, tilt and an offset from the model centre
 // (so a slider drags a plane along its normal and two sliders rotate it), or a section box; toggles for
 // caps and hatching. Keys: X section on/off, N add a plane (up to six), Backspace remove the selected one,
-// 1-6 select, [ ] move it along its normal, , . turn it about z, ; ' tilt it, B box mode, C caps, H hatch.
+// 1-6 select, [ ] move it along its normal, , . turn it about z, ; ' tilt it, B box mode, C caps, H hatch,
+// G handles (drawn: plane outlines with normal arrows, or the box's edges and face marks, SectionGizmo.h;
+// the plane or face under the cursor, or being dragged, else the selected plane, is drawn highlighted).
 // Mouse (the math is GL-free in SectionPick.h): Ctrl + left drag moves the plane under the cursor along
 // its normal (in box mode: the box face under the cursor along its axis), Ctrl + right drag turns the
 // plane under the cursor about the grabbed point (left-right: azimuth, up-down: tilt), Ctrl + Shift +
@@ -25,7 +27,7 @@ struct SectionControls {
     std::vector<PlaneControl> planes{PlaneControl{}};
     int selected = 0;
     glm::vec3 boxMin{0.0f}, boxMax{0.0f};  // metres relative to the model centre
-    bool caps = true, hatching = true;
+    bool caps = true, hatching = true, handles = true;
     glm::dvec3 center{0.0};
     float extent = 10.0f;
     Box3 bounds;  // the model's: planes are grabbed where they cross it
@@ -36,6 +38,8 @@ struct SectionControls {
     bool mouseDown(const Ray& ray, int button, int mods);
     void mouseMove(const Ray& ray, double dxPixels, double dyPixels);
     void mouseUp() { drag_ = Drag{}; }
+    // The cursor moved with no drag: remembers the plane or box face under it (highlighted handle).
+    void hover(const Ray& ray);
     bool dragging() const { return drag_.kind != DragKind::None; }
     // Returns true when the key changed something.
     bool key(int glfwKey);
@@ -52,6 +56,7 @@ private:
         double start = 0.0;     // plane offset or face coordinate (world) when grabbed
     };
     Drag drag_;
+    int hovered_ = -1;  // plane index or box face under the cursor; -1 none
 };
 
 } // namespace citylod::cli

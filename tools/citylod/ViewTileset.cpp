@@ -156,6 +156,9 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
                 const glm::dvec3 right(std::sin(rig.yaw), -std::cos(rig.yaw), 0.0);
                 const glm::dvec3 ahead(std::cos(rig.yaw), std::sin(rig.yaw), 0.0);
                 rig.target += (-right * dx + ahead * dy) * rig.distance * 0.0015;
+            } else if (!dragging && !panning && !io.WantCaptureMouse) {
+                // Highlights the handle a Ctrl + drag would grab.
+                section.hover(cursorRay(rig.camera(framed), e.x, e.y, io.DisplaySize.x, io.DisplaySize.y));
             }
             break;
         }
@@ -281,7 +284,7 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         if (ImGui::Button(recording ? "stop recording (R)" : "record path (R)")) recording = !recording;
         if (recording) ImGui::Text("recording: %zu keyframes", recorded.size());
         ImGui::TextDisabled("drag: look/orbit, right-drag: pan, WASD/QE: move, F: reframe");
-        ImGui::TextDisabled("sections: Ctrl+drag move, Ctrl+right-drag turn, Ctrl+Shift+click add");
+        ImGui::TextDisabled("sections: Ctrl+drag move, Ctrl+right-drag turn, Ctrl+Shift+click add, G handles");
         ImGui::End();
         ImGui::Render();
         ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -48,6 +48,7 @@ struct BuildCliOptions {
     int maxChildren = 16;
     std::string frame = "auto";
     std::string operators;  // level policy, e.g. "level2=morphology,level3=hull" (Generalize.h)
+    std::string generalizedAppearance = "projected";  // projected | class (GeneralizeContext::projectTextures)
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -65,7 +66,7 @@ std::string fingerprintOf(const BuildCliOptions& o) {
     f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
          ";budget=" + std::to_string(o.budgetRatio) + ";tpp=" + std::to_string(o.trianglesPerPixel) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
          ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) + ";leaf=" + std::to_string(o.leafTexels) +
-         ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators;
+         ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators + ";appearance=" + o.generalizedAppearance;
     return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
 }
 
@@ -131,6 +132,7 @@ Result<void> run(const BuildCliOptions& o) {
     if (!o.operators.empty()) {
         GeneralizeContext context;
         context.clustering = &*clustering;
+        context.projectTextures = o.generalizedAppearance == "projected";
         auto ops = parseOperatorPolicy(o.operators, bo.hlod, context);
         if (!ops) return ops.error();
         bo.hlod.operators = std::move(*ops);
@@ -170,51 +172,35 @@ Result<void> run(const BuildCliOptions& o) {
 Result<void> inspectTileset(const std::string& path, bool json) {
     std::filesystem::path p = path;
     if (std::filesystem::is_directory(p)) p /= "tileset.json";
-    auto bytes = readFileBytes(p);
-    if (!bytes) return bytes.error();
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(bytes->begin(), bytes->end());
-    } catch (const std::exception& e) {
-        return makeError(ErrorCode::InvalidInput, p.string() + ": not JSON: " + e.what());
-    }
+    // Through the runtime's reader, so external tilesets and implicit tiling count as the viewer sees them
+    // (and a malformed file gets the reader's error, naming the file and JSON pointer).
+    auto read = readTileset(p);
+    if (!read) return read.error();
+    const TileTree& tree = *read;
     struct Level { std::size_t nodes = 0, triangles = 0, bytes = 0, withContent = 0; double minE = 1e300, maxE = 0; };
     std::map<int, Level> levels;
-    std::size_t total = 0;
-    std::function<Result<void>(const nlohmann::json&, int, const std::string&)> walk =
-        [&](const nlohmann::json& t, int depth, const std::string& where) -> Result<void> {
-        if (!t.is_object() || !t.contains("geometricError") || !t["geometricError"].is_number())
-            return makeError(ErrorCode::InvalidInput, p.string() + ": " + where + ": a tile without a numeric geometricError");
-        int level = depth;
-        std::size_t tris = 0;
-        if (t.contains("extras") && t["extras"].contains("citylod")) {
-            level = t["extras"]["citylod"].value("level", depth);
-            tris = t["extras"]["citylod"].value("triangleCount", std::size_t(0));
-        }
+    const std::size_t total = tree.nodes.size();
+    std::vector<int> depth(tree.nodes.size(), 0);
+    for (std::size_t i = 0; i < tree.nodes.size(); ++i) {  // parents precede children (TileTree contract)
+        const TileNode& t = tree.nodes[i];
+        if (t.parent >= 0) depth[i] = depth[std::size_t(t.parent)] + 1;
+        const int level = t.citylod ? t.citylod->level : depth[i];
         Level& l = levels[level];
         ++l.nodes;
-        ++total;
-        l.triangles += tris;
-        const double e = t["geometricError"].get<double>();
-        l.minE = std::min(l.minE, e), l.maxE = std::max(l.maxE, e);
-        if (t.contains("content") && t["content"].contains("uri")) {
+        if (t.citylod) l.triangles += t.citylod->triangleCount;
+        l.minE = std::min(l.minE, t.geometricError), l.maxE = std::max(l.maxE, t.geometricError);
+        if (!t.contentUri.empty()) {
             ++l.withContent;
             std::error_code ec;
-            const auto size = std::filesystem::file_size(p.parent_path() / t["content"]["uri"].get<std::string>(), ec);
+            const auto size = std::filesystem::file_size(tree.contentPath(std::uint32_t(i)), ec);
             if (!ec) l.bytes += size;
         }
-        if (t.contains("children"))
-            for (std::size_t c = 0; c < t["children"].size(); ++c)
-                if (auto r = walk(t["children"][c], depth + 1, where + "/children/" + std::to_string(c)); !r) return r;
-        return {};
-    };
-    if (!j.contains("root")) return makeError(ErrorCode::InvalidInput, p.string() + ": no root tile");
-    if (auto r = walk(j["root"], 0, "/root"); !r) return r;
+    }
     // Where the tileset sits on Earth: the ENU frame the runtime uses (root transform origin, or the root
     // volume's centre for regions and ECEF volumes); none for a local tileset.
     std::optional<Geodetic> origin;
-    if (auto tree = readTileset(p); tree && placeInLocalFrame(*tree)) {
-        const glm::dmat4 ecefFromWorld = glm::inverse(tree->worldFromTileset);
+    if (TileTree placed = tree; placeInLocalFrame(placed)) {
+        const glm::dmat4 ecefFromWorld = glm::inverse(placed.worldFromTileset);
         origin = ecefToGeodetic(glm::dvec3(ecefFromWorld[3]));
     }
     constexpr double deg = 180.0 / 3.14159265358979323846;
@@ -282,6 +268,11 @@ Command registerBuild(CLI::App& app) {
                                                 "per building), cellblock (road cell extruded "
                                                 "at the mean height, outliers apart), roof[:g] (per building: facade planes, "
                                                 "cell decomposition and roof primitives, g default 2^level m)");
+    sub->add_option("--generalized-appearance", o->generalizedAppearance,
+                    "Appearance of the meshes the --operator operators build: projected (the children's textures at "
+                    "the nearest source surface, flat mean colour where a triangle spans surfaces) or class (flat "
+                    "colours per semantic class)")
+        ->check(CLI::IsMember({"projected", "class"}))->capture_default_str();
     sub->add_option("--max-children", o->maxChildren, "Largest fan-out of the cluster tree")->check(CLI::Range(2, 1024))->capture_default_str();
     sub->add_option("--frame", o->frame, "Tileset frame: ecef (root transform places the model on the WGS84 globe "
                                          "with PROJ, as CesiumJS expects), local (no root transform), auto (ecef when "

@@ -12,6 +12,7 @@
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Renderer.h"
 #include "citylod/engine/Section.h"
+#include "citylod/engine/SectionGizmo.h"
 #include "citylod/engine/Stats.h"
 #include "citylod/engine/TilesetView.h"
 
@@ -53,6 +54,8 @@ struct RenderOptions {
     std::string sectionOrigin = "world";
     bool noCaps = false;
     bool noHatch = false;
+    bool sectionHandles = false;
+    int sectionHighlight = 0;  // 1-based plane or box face; 0: none
 };
 
 // --section plane:nx,ny,nz,d (repeatable) and --section-box minx,miny,minz,maxx,maxy,maxz, given relative
@@ -61,12 +64,14 @@ Result<SectionState> sectionFromOptions(const RenderOptions& o, const glm::dvec3
     SectionState st;
     st.caps = !o.noCaps;
     st.hatching = !o.noHatch;
+    std::vector<Box3> boxes;  // handles draw a box when it is the whole section
     for (const std::string& text : o.sections) {
         if (text.rfind("box:", 0) == 0) {
             auto box = parseSectionBox(text);
             if (!box) return makeError(box.error().code, "--section: " + box.error().message);
             box->min += origin;
             box->max += origin;
+            boxes.push_back(*box);
             for (const Plane& p : sectionBoxPlanes(*box))
                 if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section: " + ok.error().message);
             continue;
@@ -81,8 +86,20 @@ Result<SectionState> sectionFromOptions(const RenderOptions& o, const glm::dvec3
         if (!box) return makeError(box.error().code, "--section-box: " + box.error().message);
         box->min += origin;
         box->max += origin;
+        boxes.push_back(*box);
         for (const Plane& p : sectionBoxPlanes(*box))
             if (auto ok = addSectionPlane(st, p); !ok) return makeError(ok.error().code, "--section-box: " + ok.error().message);
+    }
+    st.handles = o.sectionHandles;
+    if (boxes.size() == 1 && st.planes.size() == 6) st.box = boxes.front();
+    if (o.sectionHighlight != 0) {
+        const int count = st.box ? 6 : int(st.planes.size());
+        if (!o.sectionHandles) return makeError(ErrorCode::InvalidInput, "--section-highlight needs --section-handles");
+        if (o.sectionHighlight < 1 || o.sectionHighlight > count)
+            return makeError(ErrorCode::InvalidInput, "--section-highlight " + std::to_string(o.sectionHighlight) +
+                                                          ": expected 1 to " + std::to_string(count) +
+                                                          (st.box ? " (a box face)" : " (a section plane)"));
+        st.activeHandle = o.sectionHighlight - 1;
     }
     return st;
 }
@@ -335,6 +352,9 @@ Result<void> run(const RenderOptions& o) {
         renderer->beginFrame(p.drawFramebuffer(), p.framebufferSize(), camera, settings);
         renderer->draw(model);
         if (auto ok = renderer->drawSectionCaps(drawn); !ok) return ok;
+        if (settings.section.handles)
+            for (const HandleLines& h : sectionHandleLines(settings.section, scene->bounds))
+                renderer->drawLines(h.segments, h.color, true);
         last = renderer->endFrame();
         p.present();
         glFinish();  // frame time = until the image is complete, as a viewer would see it
@@ -407,6 +427,12 @@ Command registerRender(CLI::App& app) {
         ->capture_default_str();
     sub->add_flag("--no-caps", o->noCaps, "With sections: clip only, draw no caps");
     sub->add_flag("--no-hatch", o->noHatch, "With sections: caps in flat class colours, no hatch lines");
+    sub->add_flag("--section-handles", o->sectionHandles,
+                  "With sections: draw the viewer's handles over the image (cyan): each plane's outline within the "
+                  "model's bounds with a normal arrow into the kept side, or the section box's edges and face marks");
+    sub->add_option("--section-highlight", o->sectionHighlight,
+                    "With --section-handles: draw handle N (1-based plane, or box face +x -x +y -y +z -z) in the "
+                    "viewer's active colour (amber)");
     return [o] { return run(*o); };
 }
 

@@ -10,6 +10,7 @@
 
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Renderer.h"
+#include "citylod/engine/SectionGizmo.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -105,6 +106,8 @@ Result<void> run(const ViewOptions& o) {
                 const glm::dvec3 right(-std::sin(orbit.yaw), std::cos(orbit.yaw), 0.0);
                 const glm::dvec3 forward(-std::cos(orbit.yaw), -std::sin(orbit.yaw), 0.0);
                 orbit.target += (-right * dx + forward * dy) * orbit.distance * 0.0015;
+            } else {
+                section.hover(rayAt(e.x, e.y));  // highlights the handle a Ctrl + drag would grab
             }
             break;
         }
@@ -142,6 +145,9 @@ Result<void> run(const ViewOptions& o) {
         renderer->draw(model);
         const GpuModel* const drawn[] = {&model};
         if (auto caps = renderer->drawSectionCaps(drawn); !caps) return caps;
+        if (settings.section.handles)
+            for (const HandleLines& h : sectionHandleLines(settings.section, scene->bounds))
+                renderer->drawLines(h.segments, h.color, true);
         renderer->endFrame();
         const bool lastFrame = o.frames > 0 && frame >= o.frames;
         if ((lastFrame && !o.screenshot.empty()) || screenshotRequested) {
@@ -164,7 +170,7 @@ Command registerView(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "view", "Show a model in a window (GLFW): drag to orbit, right-drag/WASD to pan, scroll to zoom, F reframe, "
                 "P screenshot, Esc quit. Sections: X on/off, N add a plane, [ ] move, , . turn, ; ' tilt, B box, C caps, "
-                "H hatch; Ctrl+drag moves the plane (or box face) under the cursor, Ctrl+right-drag turns it, "
+                "H hatch, G handles; Ctrl+drag moves the plane (or box face) under the cursor, Ctrl+right-drag turns it, "
                 "Ctrl+Shift+click adds one");
     sub->add_option("model", o->model, std::string(kModelArgumentHelp) +
                                            ", or a 3D Tiles tileset (tileset.json or its folder: ImGui panel with tau, "

@@ -202,7 +202,7 @@ void Renderer::draw(const GpuModel& model, const DrawOptions& options) {
     }
 }
 
-void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color) {
+void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color, bool overlay) {
     Impl& s = *impl_;
     const std::size_t count = segmentEnds.size() / 2 * 2;
     if (count == 0) return;
@@ -219,7 +219,17 @@ void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec
     s.lines.set("uViewProjection", s.rotationViewProjection);
     s.lines.set("uColor", color);
     s.lineVao.bind();
+    if (overlay) {
+        // Over everything, but still writing depth: the sky, drawn last where depth is at the far plane,
+        // would otherwise paint over handle pixels outside the model's silhouette.
+        enableClipDistances(0);
+        glDepthFunc(GL_ALWAYS);
+    }
     glDrawArrays(GL_LINES, 0, GLsizei(count));
+    if (overlay) {
+        glDepthFunc(GL_LESS);
+        enableClipDistances(int(std::min<std::size_t>(s.settings.section.planes.size(), kMaxSectionPlanes)));
+    }
     ++s.stats.draws;
     s.mesh.use();
 }

@@ -2,6 +2,7 @@
 #include "citylod/engine/TilesetView.h"
 
 #include "../render/TileRenderer.h"
+#include "citylod/engine/SectionGizmo.h"
 #include "citylod/engine/ViewState.h"
 
 #include <spdlog/spdlog.h>
@@ -156,6 +157,9 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
             renderer_->drawLines(lineScratch_, levelColor(c));
         }
     }
+    if (settings.section.handles)  // section handles over everything (SectionGizmo.h)
+        for (const HandleLines& h : sectionHandleLines(settings.section, bounds()))
+            renderer_->drawLines(h.segments, h.color, true);
     st.render = renderer_->endFrame();
 
     const StreamStats& ss = streamer_->stats();

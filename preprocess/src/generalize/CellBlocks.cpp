@@ -14,6 +14,7 @@
 #include <clipper.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace citylod {
 namespace {
@@ -129,9 +130,26 @@ Result<CellBlockResult> cellBlock(const FootprintPolygon& cell, std::span<const 
     const double ground = blockAG / blockA;
 
     // §21.3.1.3: streets as buffered polygons, subtracted from the cell.
+    // Only roads whose buffered box meets the cell's box can change it: subtracting every road of the
+    // district from every cell made the operator quadratic (about 10 s per cell on the 60,000-building
+    // district's 22,188 roads, all in Clipper's scanbeam).
+    glm::dvec2 cellMin(std::numeric_limits<double>::max()), cellMax(std::numeric_limits<double>::lowest());
+    for (const auto& q : cell.outer) {
+        cellMin = glm::min(cellMin, q);
+        cellMax = glm::max(cellMax, q);
+    }
     ClipperLib::Paths streets;
     for (const Road& road : roads) {
         if (road.points.size() < 2 || !(road.width > 0.0)) continue;
+        glm::dvec2 roadMin(std::numeric_limits<double>::max()), roadMax(std::numeric_limits<double>::lowest());
+        for (const auto& q : road.points) {
+            roadMin = glm::min(roadMin, q);
+            roadMax = glm::max(roadMax, q);
+        }
+        const double reach = road.width;  // the buffer is half the width; a square cap adds as much again
+        if (roadMin.x - reach > cellMax.x || roadMax.x + reach < cellMin.x || roadMin.y - reach > cellMax.y ||
+            roadMax.y + reach < cellMin.y)
+            continue;
         ClipperLib::ClipperOffset one;
         one.AddPath(toPath(road.points), ClipperLib::jtMiter, ClipperLib::etOpenSquare);
         ClipperLib::Paths buffered;

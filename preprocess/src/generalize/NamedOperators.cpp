@@ -57,10 +57,8 @@ NodeMesh fitBudget(NodeMesh mesh, std::size_t budget, const HlodOptions& options
     return mesh;
 }
 
-} // namespace
-
-Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
-                                   const GeneralizeContext& context) {
+Result<Operator> makeBareOperator(const std::string& spec, int level, const HlodOptions& options,
+                                  const GeneralizeContext& context) {
     const auto colon = spec.find(':');
     const std::string name = spec.substr(0, colon);
     const std::string parameter = colon == std::string::npos ? std::string() : spec.substr(colon + 1);
@@ -142,6 +140,21 @@ Result<Operator> makeNamedOperator(const std::string& spec, int level, const Hlo
         return generalize::roofPrimitiveOperator(g);
     }
     return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, roof[:g])");
+}
+
+} // namespace
+
+Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
+                                   const GeneralizeContext& context) {
+    auto op = makeBareOperator(spec, level, options, context);
+    if (!op || !context.projectTextures || op->name == defaultOperator(options).name) return op;
+    // Every generalizing operator's output takes its appearance from the children it replaces.
+    op->apply = [inner = std::move(op->apply)](const OperatorInput& in) -> Result<NodeMesh> {
+        auto mesh = inner(in);
+        if (mesh) projectAppearance(unionOf(in), *mesh);
+        return mesh;
+    };
+    return op;
 }
 
 Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, const HlodOptions& options,

@@ -259,8 +259,10 @@ Result<BuildReport> buildTileset(const CityModel& model, const ClusterTree& tree
         content.center = no.box.center();
         content.name = "node " + std::to_string(index);
         // Leaves: one feature id per volume (room, wall element, slab) for cross-section caps and profiles;
-        // generalized levels: one per building (their interiors are merged away). TileWriter.h.
-        if (auto f = assignTileFeatures(mesh, model, cn.buildings, leaf, content); !f)
+        // level-1 parents too where every volume stayed closed through conflation and QEM; coarser levels:
+        // one per building (their interiors are merged away). TileWriter.h.
+        const bool perVolume = leaf || (cn.level == 1 && volumesStayClosed(mesh));
+        if (auto f = assignTileFeatures(mesh, model, cn.buildings, perVolume, content); !f)
             return makeError(f.error().code, "build: " + f.error().message);
         auto glb = encodeGlb(content);
         if (!glb) return glb.error();

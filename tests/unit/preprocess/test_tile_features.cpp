@@ -198,3 +198,87 @@ TEST(TileFeatures, InconsistentMeshesAreInternalErrors) {
     EXPECT_EQ(c.featureCount, 1u);
     EXPECT_EQ(c.featureRows[0].cls, "building");
 }
+
+namespace {
+// A generated district with interiors in every building that can have them, closed as `citylod build`
+// closes it.
+CityModel districtWithInteriors(std::uint64_t seed) {
+    const fs::path dir = citylod::test::processScratchDir("tile_features_level1_" + std::to_string(seed));
+    fs::remove_all(dir);
+    gen::GenerateConfig g;
+    g.buildings = 16;
+    g.interiors = 16;
+    g.textureSize = 16;
+    g.seed = seed;
+    EXPECT_TRUE(gen::generateDistrict(g, dir).ok());
+    auto all = readCityModel(dir / "city.json");
+    EXPECT_TRUE(all.ok()) << (all.ok() ? "" : all.error().message);
+    if (!all) return {};
+    closeOpenVolumes(*all);
+    return std::move(*all);
+}
+} // namespace
+
+// Level-1 parents (the default conflate+qem operator over all buildings of a district as one group) keep
+// every room, wall element and slab closed, so `citylod build` gives them per-volume ids too: the tile has
+// one id per (building, volume) and each volume's triangles are still a closed part. QEM does reduce them
+// (fewer triangles), so this is not the leaves passed through.
+TEST(TileFeatures, LevelOneParentsKeepVolumesClosedAndGetPerVolumeIds) {
+    const Operator op = defaultOperator(HlodOptions{});
+    for (std::uint64_t seed : {4u, 7u, 11u}) {
+        const CityModel model = districtWithInteriors(seed);
+        ASSERT_FALSE(model.buildings.empty());
+        std::vector<NodeMesh> leaves;
+        std::vector<const NodeMesh*> children;
+        std::vector<int> buildings;
+        std::size_t volumes = 0, leafTriangles = 0;
+        for (std::size_t b = 0; b < model.buildings.size(); ++b) leaves.push_back(buildingMesh(model, b));
+        for (std::size_t b = 0; b < leaves.size(); ++b) {
+            ASSERT_TRUE(volumesStayClosed(leaves[b])) << "seed " << seed << " building " << b;
+            children.push_back(&leaves[b]);
+            buildings.push_back(int(b));
+            std::set<int> v;
+            for (const std::uint32_t p : leaves[b].patches) v.insert(leaves[b].patchTable[p].volume);
+            volumes += v.size();
+            leafTriangles += leaves[b].triangleCount();
+        }
+        auto parent = op.apply(OperatorInput{1, children, &model, buildings});
+        ASSERT_TRUE(parent.ok());
+        EXPECT_LT(parent->triangleCount(), leafTriangles * 3 / 4) << "seed " << seed << ": simplified";
+        EXPECT_TRUE(volumesStayClosed(*parent)) << "seed " << seed;
+        GlbContent content;
+        content.name = "level 1";
+        ASSERT_TRUE(assignTileFeatures(*parent, model, buildings, true, content).ok());
+        EXPECT_EQ(content.featureCount, volumes) << "seed " << seed << ": every volume survives with its own id";
+        std::size_t rooms = 0;
+        for (const auto& row : content.featureRows) rooms += row.cls == "room";
+        EXPECT_GT(rooms, 10u) << "seed " << seed;
+    }
+}
+
+// The check fails where caps would be wrong: a volume with a triangle missing (open), and a triangle whose
+// corners belong to different volumes (its id would be split between them).
+TEST(TileFeatures, VolumesStayClosedRejectsOpenAndMixedVolumes) {
+    const CityModel& model = buildingWithRooms();
+    const NodeMesh closed = buildingMesh(model, 0);
+    ASSERT_TRUE(volumesStayClosed(closed));
+    NodeMesh open = closed;
+    open.indices.resize(open.indices.size() - 3);
+    EXPECT_FALSE(volumesStayClosed(open));
+    NodeMesh mixed = closed;
+    // Give one corner of the first triangle a patch of another volume (a copy of the vertex, same position,
+    // so the edges stay paired and only the mixing is wrong).
+    const std::uint32_t v = mixed.indices[0];
+    const int volume = mixed.patchTable[mixed.patches[v]].volume;
+    MeshPatch other = mixed.patchTable[mixed.patches[v]];
+    other.volume = volume + 1;
+    mixed.patchTable.push_back(other);
+    mixed.positions.push_back(mixed.positions[v]);
+    mixed.normals.push_back(mixed.normals[v]);
+    mixed.uvs.push_back(mixed.uvs[v]);
+    mixed.features.push_back(mixed.features[v]);
+    mixed.semantics.push_back(mixed.semantics[v]);
+    mixed.patches.push_back(std::uint32_t(mixed.patchTable.size() - 1));
+    mixed.indices[0] = std::uint32_t(mixed.positions.size() - 1);
+    EXPECT_FALSE(volumesStayClosed(mixed));
+}

@@ -107,7 +107,10 @@ public:
     // Line segments between consecutive pairs of world points (double; made eye-relative before they
     // become float), depth-tested, one colour (linear). For bounding-volume debug views. Call between
     // beginFrame and endFrame; the vertex buffer is reused across frames (it only grows).
-    void drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color);
+    // overlay = true (section handles, SectionGizmo.h): not clipped by the section planes (an outline lies
+    // on its own plane) and drawn over everything (depth test always passes; depth is written so the sky,
+    // drawn last, leaves them), so a handle behind a building can still be seen and grabbed.
+    void drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec3& color, bool overlay = false);
     // Section caps (SectionCaps.h) for the planes of this frame's RenderSettings::section, over the given
     // models (those drawn this frame; each is tested against each plane). Call after the models, before
     // endFrame. Errors (an id target that cannot be created) are returned; the frame stays valid.

@@ -15,6 +15,7 @@
 #include "citylod/engine/ViewState.h"
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -27,6 +28,10 @@ struct SectionState {
     bool caps = true;           // stencil caps on every plane
     bool hatching = true;       // hatch pattern on the caps, in plane space
     float hatchSpacing = 0.5f;  // metres between hatch lines (plane space, so they do not swim)
+    // Drawn handles (SectionGizmo.h: plane outlines and normal arrows, or the box's edges and face marks).
+    bool handles = false;
+    std::optional<Box3> box;    // set when `planes` are sectionBoxPlanes(*box): handles draw the box
+    int activeHandle = -1;      // highlighted plane index, or box face (sectionBoxPlanes order); -1: none
 
     bool active() const { return !planes.empty(); }
 };

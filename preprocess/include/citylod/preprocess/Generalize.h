@@ -305,6 +305,10 @@ Result<RoofGeneralization> roofPrimitiveGeneralize(const NodeMesh& building, con
 //                     its input triangles
 struct GeneralizeContext {
     const ClusteringResult* clustering = nullptr;  // must outlive the operators
+    // Appearance of the generalized meshes: true (the default, chosen by measurement in docs/benchmarks.md)
+    // projects the children's textures onto every operator's output (projectAppearance); false keeps the flat
+    // per-class colours (applyClassColours). `citylod build --generalized-appearance projected|class`.
+    bool projectTextures = true;
 };
 Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
                                    const GeneralizeContext& context = {});
@@ -315,9 +319,25 @@ Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, c
                                                     const GeneralizeContext& context = {});
 
 // ---------------------------------------------------------------------------------------------------
-// Appearance of generalized meshes: flat colours per semantic class (the choice of issue 6, documented in
-// docs/architecture.md): roof, wall, ground and other. Assigns normals, patches and patchTable of `mesh`
+// Appearance of generalized meshes without textures: flat colours per semantic class (every operator's
+// own output; projectAppearance below then replaces them by default): roof, wall, ground and other. Assigns normals, patches and patchTable of `mesh`
 // from its semantics; positions and indices stay.
 void applyClassColours(NodeMesh& mesh);
+
+// Textures projected from the source (the node's children) onto a generalized mesh, the default appearance
+// of the named operators (GeneralizeContext::projectTextures). For every triangle of `target` whose corners
+// are all untextured (class colours, flat input): each corner takes the UV of its closest point on its
+// nearest source triangle (chosen from a point 0.1% inside the target triangle, by distance plus
+// normalWeight × (1 − cos) / 2 for facing, so a corner on a source edge picks the face the triangle lies
+// on) and that triangle's patch (copied into target.patchTable). When the three corners' patches differ the
+// triangle is drawn flat: the flatMean variant of the patch nearest to its centroid, or that patch's own
+// flat colour when untextured. Triangles already textured stay as they are. Vertices are split per triangle
+// and welded again where all attributes agree (optimizeForRendering), so positions, normals, semantics and
+// features per corner are kept. A source without triangles, patches or UVs leaves `target` unchanged.
+// Cost: one uniform grid over the source, a few cells per query (about linear in the two meshes' sizes).
+struct ProjectAppearanceOptions {
+    double normalWeight = 0.25;  // metres of distance a perpendicular source face costs (a back face: twice)
+};
+void projectAppearance(const NodeMesh& source, NodeMesh& target, const ProjectAppearanceOptions& options = {});
 
 } // namespace citylod

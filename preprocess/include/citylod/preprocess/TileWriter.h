@@ -49,4 +49,12 @@ Result<std::vector<std::uint8_t>> encodeGlb(const GlbContent& content);
 Result<void> assignTileFeatures(const NodeMesh& mesh, const CityModel& model, const std::vector<int>& buildings,
                                 bool perVolume, GlbContent& content);
 
+// True when per-volume ids are safe for a generalized mesh: every (building, volume) part (MeshPatch::volume
+// of a triangle's corners) is closed, i.e. each edge between exactly equal positions is used an even number
+// of times by that part's triangles, and no triangle's corners name different buildings or volumes.
+// `citylod build` asks it of level-1 parents (conflate+qem keeps the generator's interiors closed: crack-free
+// conflation welds, and per-building QEM moves a vertex's patch with it) and gives those that pass
+// per-volume ids; coarser levels and other operators keep one id per building.
+bool volumesStayClosed(const NodeMesh& mesh);
+
 } // namespace citylod
