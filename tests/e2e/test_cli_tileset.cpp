@@ -113,6 +113,36 @@ TEST(CliTileset, PathThenImageSequence) {
     }
 }
 
+TEST(CliTileset, RealtimePlaysThePathByTheClock) {
+    // --realtime 1: frames are drawn until one second of wall clock has passed, each at the path time equal
+    // to the time elapsed, so the logged path times never fall (ms resolution: fast frames may repeat one),
+    // stay within the second, start near 0 and end near 1.
+    const fs::path dir = makeTileset("cli-tileset-realtime");
+    const fs::path path = fs::path(testOutputDir()) / "cli-tileset-realtime.json";
+    ASSERT_EQ(runCitylod({"path", dir.string(), "--out", path.string()}, false).exitCode, 0);
+    const fs::path log = fs::path(testOutputDir()) / "cli-tileset-realtime.csv";
+    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "1", "--no-images", "--width",
+                         "96", "--height", "64", "--frame-log", log.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("played in real time"), std::string::npos) << r.out;
+    auto csv = readFileBytes(log);
+    ASSERT_TRUE(csv.ok());
+    const auto rows = lines(std::string(csv->begin(), csv->end()));
+    ASSERT_GE(rows.size(), 3u) << "at least two frames in a second";
+    double previous = -1.0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        const double t = std::stod(rows[i].substr(rows[i].find(',') + 1));
+        EXPECT_GE(t, previous) << rows[i];
+        EXPECT_LE(t, 1.0) << rows[i];
+        previous = t;
+    }
+    EXPECT_LT(std::stod(rows[1].substr(rows[1].find(',') + 1)), 0.5) << rows[1];
+    EXPECT_GT(previous, 0.5) << "the last frame is drawn late in the second";
+    // Real time does not wait for tiles, and needs a path.
+    EXPECT_EQ(runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "1", "--settle-each"}, false).exitCode, 2);
+    EXPECT_EQ(runCitylod({"render", dir.string(), "--realtime", "1"}, false).exitCode, 2);
+}
+
 TEST(CliTileset, BadOptionsAreBadInput) {
     const fs::path dir = makeTileset("cli-tileset-bad");
     auto r = runCitylod({"render", dir.string(), "--metric", "meters"}, false);

@@ -19,9 +19,11 @@
 #include <epoxy/gl.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -47,6 +49,7 @@ struct RenderOptions {
     bool settleEach = false;
     bool noImages = false;
     std::string frameLog;
+    double realtime = -1.0;  // < 0: off; 0: the whole path; > 0: its first `realtime` seconds
     double settleTimeout = 120.0;
     // Sections.
     std::vector<std::string> sections;
@@ -183,6 +186,11 @@ void printTilesetFrame(const TilesetFrameStats& s) {
 }
 
 Result<void> runTileset(const RenderOptions& o) {
+    if (o.realtime >= 0.0 && o.path.empty())
+        return makeError(ErrorCode::InvalidInput, "--realtime needs --path (it plays a camera path)");
+    if (o.realtime >= 0.0 && o.settleEach)
+        return makeError(ErrorCode::InvalidInput, "--realtime and --settle-each exclude each other: real time "
+                                                  "does not wait for tiles");
     auto viewOptions = o.tiles.toViewOptions();
     if (!viewOptions) return viewOptions.error();
     if (auto ok = checkSectionOptions(o); !ok) return ok;
@@ -230,9 +238,22 @@ Result<void> runTileset(const RenderOptions& o) {
                               "resident_mib,loads_in_flight,queued,max_level\n");
         }
         struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
-        for (int f = 0; f < o.frames; ++f) {
+        // --realtime: each frame shows the camera where the path has it after the wall-clock time elapsed
+        // since the first frame, as a viewer flying the path does, so streaming gets the time it would get.
+        const bool realtime = o.realtime >= 0.0;
+        const double playSeconds = realtime && o.realtime > 0.0 ? std::min(o.realtime, cameraPath->duration())
+                                                                : cameraPath->duration();
+        const auto playStart = Clock::now();
+        const int frameCount = realtime ? std::numeric_limits<int>::max() : o.frames;
+        int framesDrawn = 0;
+        for (int f = 0; f < frameCount; ++f) {
+            const double elapsed = msSince(playStart) / 1000.0;
+            if (realtime && elapsed > playSeconds) break;
             const double t = cameraPath->startTime() +
-                             (o.frames > 1 ? cameraPath->duration() * f / (o.frames - 1) : 0.0);
+                             (realtime       ? elapsed
+                              : o.frames > 1 ? cameraPath->duration() * f / (o.frames - 1)
+                                             : 0.0);
+            ++framesDrawn;
             Camera cam = cameraPath->sample(t, base);
             fitDepthRange(cam, bounds);
             if (o.settleEach) settle(v, p, cam, settings, o.settleTimeout);
@@ -262,11 +283,12 @@ Result<void> runTileset(const RenderOptions& o) {
         const TimingSummary ws = summarize(wall);
         printTilesetFrame(v.stats());
         printSection(settings.section, v.stats().render);
-        std::printf("path %s: %d frames over %.1f s of path, frame time: mean %.2f ms, median %.2f ms, p95 %.2f ms,"
+        std::printf("path %s: %d frames over %.1f s of path%s, frame time: mean %.2f ms, median %.2f ms, p95 %.2f ms,"
                     " max %.2f ms (%.1f FPS median)\n",
-                    o.path.c_str(), o.frames, cameraPath->duration(), ws.mean, ws.median, ws.p95, ws.max,
+                    o.path.c_str(), framesDrawn, realtime ? playSeconds : cameraPath->duration(),
+                    realtime ? " played in real time" : "", ws.mean, ws.median, ws.p95, ws.max,
                     ws.median > 0 ? 1000.0 / ws.median : 0.0);
-        if (!o.noImages) std::printf("wrote %d frames to %s\n", o.frames, outDir.string().c_str());
+        if (!o.noImages) std::printf("wrote %d frames to %s\n", framesDrawn, outDir.string().c_str());
         return {};
     }
 
@@ -405,6 +427,11 @@ Command registerRender(CLI::App& app) {
                                        "evenly over it into the --out folder");
     sub->add_flag("--settle-each", o->settleEach, "With --path: wait for each frame's selection to complete");
     sub->add_flag("--no-images", o->noImages, "With --path: measure frame times only, write no images");
+    sub->add_option("--realtime", o->realtime,
+                    "With --path: play the path in real time for this many seconds (0: all of it): each frame shows "
+                    "where the camera is after the wall-clock time elapsed, as in the viewer, so tiles stream as they "
+                    "would for a user; --frames is ignored")
+        ->check(CLI::NonNegativeNumber);
     sub->add_option("--frame-log", o->frameLog,
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
                     "nodes, resident MiB, loads in flight), flushed per frame");
