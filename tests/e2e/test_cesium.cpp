@@ -27,18 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string findOnPath(const std::string& name) {
-    const char* path = std::getenv("PATH");
-    const std::string dirs = path ? path : "/usr/bin:/bin";
-    for (std::size_t start = 0; start <= dirs.size();) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
-        if (!dirs.substr(start, end - start).empty() && fs::exists(candidate)) return candidate.string();
-        start = end + 1;
-    }
-    return {};
-}
-
 // <build>/npm, where tools/run installs the npm packages (the CLI is <build>/tools/citylod/citylod).
 fs::path npmDir() { return fs::path(citylodExe()).parent_path().parent_path().parent_path() / "npm"; }
 

@@ -44,22 +44,6 @@ TEST(CliGeneralize, OperatorPolicyReachesTheTileset) {
     EXPECT_NE(text.str().find("\"conflate+qem\""), std::string::npos);
 }
 
-namespace {
-// runProcess execs without a PATH search.
-std::string findOnPath(const std::string& name) {
-    const char* path = std::getenv("PATH");
-    const std::string dirs = path ? path : "/usr/bin:/bin";
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / name;
-        if (!candidate.parent_path().empty() && fs::exists(candidate)) return candidate.string();
-        start = end + 1;
-    }
-    return {};
-}
-} // namespace
-
 TEST(CliGeneralize, ProjectedTexturesOnHullsPassTheKhronosValidator) {
     // Level 2 as convex hulls with the children's textures projected onto them (the default appearance):
     // their atlases and UVs are baked like any node's, so every GLB must still be valid glTF (as
@@ -79,20 +63,11 @@ TEST(CliGeneralize, ProjectedTexturesOnHullsPassTheKhronosValidator) {
         return n;
     };
     EXPECT_GT(bytes(out), bytes(flat));
-    const fs::path validator = fs::path(citylodExe()).parent_path().parent_path().parent_path() / "npm" / "node_modules" / "gltf-validator";
-    const std::string node = findOnPath("node");
-    if (node.empty()) GTEST_SKIP() << "node is not on PATH: the GLB validator test needs Node.js";
-    if (!fs::exists(validator)) GTEST_SKIP() << "gltf-validator not installed at " << validator << " (tools/run installs it)";
-    const std::string script =
-        "const v=require(process.argv[1]);const fs=require('fs');(async()=>{let bad=0,n=0;"
-        "for(const f of fs.readdirSync(process.argv[2])){if(!f.endsWith('.glb'))continue;++n;"
-        "const r=await v.validateBytes(new Uint8Array(fs.readFileSync(process.argv[2]+'/'+f)));"
-        "if(r.issues.numErrors>0){++bad;console.log(f,JSON.stringify(r.issues.messages.slice(0,3)));}}"
-        "console.log('validated',n,'invalid',bad);process.exit(bad?1:0);})();";
-    auto v = runProcess({node, "-e", script, validator.string(), (out / "tiles").string()});
-    EXPECT_EQ(v.exitCode, 0) << v.out << v.err;
-    EXPECT_NE(v.out.find("invalid 0"), std::string::npos) << v.out;
-    EXPECT_EQ(v.out.find("validated 0 "), std::string::npos) << v.out;
+    const GlbValidation v = validateGlbFolder((out / "tiles").string());
+    if (!v.skipReason.empty()) GTEST_SKIP() << v.skipReason;
+    EXPECT_EQ(v.result.exitCode, 0) << v.result.out << v.result.err;
+    EXPECT_NE(v.result.out.find("invalid 0"), std::string::npos) << v.result.out;
+    EXPECT_EQ(v.result.out.find("validated 0 "), std::string::npos) << v.result.out;
 }
 
 TEST(CliGeneralize, BadPolicyIsBadInput) {

@@ -1,10 +1,12 @@
 #include "RunProcess.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 #include <thread>
 
@@ -108,6 +110,45 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const ProcessOpti
     if (WIFEXITED(status)) r.exitCode = WEXITSTATUS(status);
     if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
     return r;
+}
+
+std::string findOnPath(const std::string& name) {
+    namespace fs = std::filesystem;
+    const char* path = std::getenv("PATH");
+    const std::string dirs = path ? path : "/usr/bin:/bin";
+    for (std::size_t start = 0; start <= dirs.size();) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const std::string dir = dirs.substr(start, end - start);
+        std::error_code ec;
+        if (!dir.empty() && fs::exists(fs::path(dir) / name, ec)) return (fs::path(dir) / name).string();
+        start = end + 1;
+    }
+    return {};
+}
+
+GlbValidation validateGlbFolder(const std::string& folder) {
+    namespace fs = std::filesystem;
+    GlbValidation v;
+    // The CLI is <build>/tools/citylod/citylod; tools/run installs npm packages into <build>/npm.
+    const fs::path validator = fs::path(citylodExe()).parent_path().parent_path().parent_path() / "npm" /
+                               "node_modules" / "gltf-validator";
+    const std::string node = findOnPath("node");
+    if (node.empty()) {
+        v.skipReason = "node is not on PATH: the GLB validator test needs Node.js";
+        return v;
+    }
+    if (!fs::exists(validator)) {
+        v.skipReason = "gltf-validator not installed at " + validator.string() + " (tools/run installs it)";
+        return v;
+    }
+    const std::string script =
+        "const v=require(process.argv[1]);const fs=require('fs');(async()=>{let bad=0,n=0;"
+        "for(const f of fs.readdirSync(process.argv[2])){if(!f.endsWith('.glb'))continue;++n;"
+        "const r=await v.validateBytes(new Uint8Array(fs.readFileSync(process.argv[2]+'/'+f)));"
+        "if(r.issues.numErrors>0){++bad;console.log(f,JSON.stringify(r.issues.messages.slice(0,3)));}}"
+        "console.log('validated',n,'invalid',bad);process.exit(bad?1:0);})();";
+    v.result = runProcess({node, "-e", script, validator.string(), folder});
+    return v;
 }
 
 } // namespace citylod::test

@@ -40,4 +40,17 @@ std::string citylodExe();
 // Non-empty lines of a text.
 std::vector<std::string> lines(const std::string& text);
 
+// The first `name` in a directory of $PATH (runProcess execs without a PATH search); empty when none.
+std::string findOnPath(const std::string& name);
+
+// The Khronos glTF validator (npm gltf-validator, installed by tools/run into <build>/npm) over every .glb
+// directly in `folder`. `skipReason` is set (and nothing run) when Node.js or the validator is missing;
+// otherwise `result` is the run: exit 0 and "invalid 0" when every file has zero errors, and its output
+// names the first messages of each invalid file and "validated N" (N files).
+struct GlbValidation {
+    std::string skipReason;
+    ProcessResult result;
+};
+GlbValidation validateGlbFolder(const std::string& folder);
+
 } // namespace citylod::test

@@ -2,6 +2,7 @@
 // semantics-constrained profiling approach to complex 3D city models") §2.1.2-2.1.3 and §3.3. The
 // paper's edge index and cited-count check become welded directed edges without a reverse twin; the
 // closed contours of those edges are the borders of the virtual (closure) surfaces. Steps: CloseVolumes.h.
+#include "../hlod/PositionHash.h"
 #include "citylod/preprocess/CloseVolumes.h"
 
 #include "citylod/preprocess/SectionProfile.h"
@@ -16,16 +17,8 @@ namespace citylod {
 
 namespace {
 
-struct Key3 {
-    std::int64_t x, y, z;
-    bool operator==(const Key3&) const = default;
-};
-struct Key3Hash {
-    std::size_t operator()(const Key3& k) const {
-        return std::size_t(std::uint64_t(k.x) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(k.y) * 0xC2B2AE3D27D4EB4Full ^
-                           std::uint64_t(k.z) * 0x165667B19E3779F9ull);
-    }
-};
+using Key3 = hlod::GridKey;
+using Key3Hash = hlod::GridKeyHash;
 
 using Edge = std::pair<std::uint32_t, std::uint32_t>;
 

@@ -3,6 +3,7 @@
 // profile polygon inherits the class and id of the feature it cuts). Instead of the paper's BSP Boolean
 // operation we intersect each closed triangle solid with the plane directly, which for a single plane is
 // exact and linear in the triangle count; robustness rules are in SectionProfile.h.
+#include "../hlod/PositionHash.h"
 #include "citylod/preprocess/SectionProfile.h"
 
 #include <algorithm>
@@ -21,18 +22,8 @@ void profilePlaneBasis(const ProfilePlane& plane, glm::dvec3& u, glm::dvec3& v) 
 
 namespace {
 
-struct Key3 {
-    std::int64_t x, y, z;
-    bool operator==(const Key3&) const = default;
-};
-struct Key3Hash {
-    std::size_t operator()(const Key3& k) const {
-        std::uint64_t h = std::uint64_t(k.x) * 0x9E3779B97F4A7C15ull;
-        h ^= std::uint64_t(k.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
-        h ^= std::uint64_t(k.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
-        return std::size_t(h);
-    }
-};
+using Key3 = hlod::GridKey;
+using Key3Hash = hlod::GridKeyHash;
 
 double signedArea(const std::vector<glm::dvec2>& ring) {
     double a = 0.0;

@@ -1,6 +1,7 @@
 // Volumetric features for profiling (seed 004 §3.2: semantic analysis extracts atomistic volumetric
 // features, here one solid per building body, room, wall element or piece of furniture), from a city
 // model's volumes or from a triangle scene's connected components.
+#include "../hlod/PositionHash.h"
 #include "citylod/preprocess/SectionProfile.h"
 
 #include <algorithm>
@@ -56,16 +57,8 @@ SemanticClass backFaceClass(SemanticClass s) {
     }
 }
 
-struct Key3 {
-    std::int64_t x, y, z;
-    bool operator==(const Key3&) const = default;
-};
-struct Key3Hash {
-    std::size_t operator()(const Key3& k) const {
-        return std::size_t(std::uint64_t(k.x) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(k.y) * 0xC2B2AE3D27D4EB4Full ^
-                           std::uint64_t(k.z) * 0x165667B19E3779F9ull);
-    }
-};
+using Key3 = hlod::GridKey;
+using Key3Hash = hlod::GridKeyHash;
 
 std::uint32_t findRoot(std::vector<std::uint32_t>& parent, std::uint32_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
