@@ -69,6 +69,7 @@ add_library(citylod_engine
   src/lod/ViewState.cpp
   src/lod/LodTree.cpp
   src/lod/LodSelector.cpp
+  src/lod/OcclusionBuffer.cpp
   src/render/CameraPath.cpp
   src/render/TileRenderer.cpp
   src/stream/TileStreamer.cpp

@@ -27,7 +27,7 @@ endfunction()
 citylod_test_suite(citylod_unit_tests LABEL unit
   SOURCES unit/test_stats.cpp unit/test_camera.cpp unit/test_image.cpp unit/test_file_io.cpp
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
-          unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp
+          unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp unit/test_occlusion.cpp
           unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_section_pick.cpp unit/test_section_gizmo.cpp unit/test_geodesy.cpp
           unit/test_bench.cpp unit/test_gltf_draco.cpp unit/test_tileset_implicit.cpp
   LIBS citylod::engine citylod::bench nlohmann_json::nlohmann_json)
@@ -63,7 +63,7 @@ target_include_directories(citylod_section_tests PRIVATE ${CMAKE_SOURCE_DIR}/eng
 if(TARGET citylod)
   citylod_test_suite(citylod_e2e_tests LABEL e2e SOURCES e2e/test_cli.cpp e2e/test_cli_inspect_city.cpp e2e/test_cli_generate.cpp e2e/test_cli_tileset.cpp
           e2e/test_cli_cluster.cpp e2e/test_cli_build.cpp e2e/test_cli_section.cpp e2e/test_cli_bench.cpp
-          e2e/test_cli_generalize.cpp)
+          e2e/test_cli_generalize.cpp e2e/test_cli_semantic.cpp)
   add_dependencies(citylod_e2e_tests citylod)
   target_link_libraries(citylod_e2e_tests PRIVATE nlohmann_json::nlohmann_json)  # test_cli_bench reads report.json
 

@@ -101,7 +101,8 @@ TEST(CliTileset, PathThenImageSequence) {
         std::snprintf(name, sizeof name, "frame_%05d.png", i);
         EXPECT_TRUE(fs::exists(frames / name)) << name;
     }
-    // The frame log: a header and one row per frame, frame numbers in order, 13 columns each.
+    // The frame log: a header and one row per frame, frame numbers in order, 17 columns each (the last
+    // four: occluded nodes and triangles, read-back and box-test ms).
     auto csv = readFileBytes(log);
     ASSERT_TRUE(csv.ok());
     const auto rows = lines(std::string(csv->begin(), csv->end()));
@@ -109,7 +110,7 @@ TEST(CliTileset, PathThenImageSequence) {
     EXPECT_EQ(rows[0].rfind("frame,path_s,wall_ms,", 0), 0u) << rows[0];
     for (int i = 1; i < 5; ++i) {
         EXPECT_EQ(rows[std::size_t(i)].rfind(std::to_string(i - 1) + ",", 0), 0u) << rows[std::size_t(i)];
-        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 12) << rows[std::size_t(i)];
+        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 16) << rows[std::size_t(i)];
     }
 }
 
@@ -153,6 +154,9 @@ TEST(CliTileset, BadOptionsAreBadInput) {
     EXPECT_EQ(lines(missing.err).size(), 1u) << missing.err;
     auto model = runCitylod({"render", "builtin:boxes", "--path", "x.json"}, false);
     EXPECT_EQ(model.exitCode, 2);
+    auto occlusion = runCitylod({"render", dir.string(), "--occlusion", "maybe"}, false);
+    EXPECT_EQ(occlusion.exitCode, 2);
+    EXPECT_NE(occlusion.err.find("--occlusion maybe: expected on or off"), std::string::npos) << occlusion.err;
 }
 
 TEST(CliTileset, ViewUnderXvfbShowsTheTilesetWithItsPanel) {

@@ -254,3 +254,37 @@ TEST(TilesetRender, ConformanceTilesetWithGlbContent) {
         for (int x = 0; x < kW; ++x) lit += std::abs(int(r.image.at(x, y)[0]) - int(r.image.at(0, 0)[0])) > 20;
     EXPECT_GT(lit, std::size_t(500)) << "the triangle covers part of the image";
 }
+
+// Occlusion culling (TilesetView.h, OcclusionBuffer.h) must only leave out what cannot be seen. The eye
+// stands 3 m south of the south face of building 1 (row 0, 10 m wide, at least 8 m tall) at 4 m height,
+// looking north: with a 45-degree field of view that face fills the whole image, so every other tile in
+// the frustum is behind it. So: the same image as without culling, fewer triangles, and hidden nodes.
+TEST(TilesetRender, OcclusionCullingHidesTilesBehindAWallAndKeepsTheImage) {
+    CITYLOD_REQUIRE_GL();
+    const auto dir = std::filesystem::path(testOutputDir()) / "tileset-occlusion";
+    std::filesystem::remove_all(dir);
+    auto ts = writeTestTileset(dir);
+    ASSERT_TRUE(ts.ok()) << ts.error().message;
+    const Box3& front = ts->leafWorldBoxes.at(1);
+    Camera c;
+    c.eye = {front.center().x, front.min.y - 3.0, front.min.z + 4.0};
+    c.target = {front.center().x, front.min.y + 200.0, front.min.z + 4.0};
+    c.nearPlane = 0.5;
+    c.farPlane = 1000.0;
+    TilesetViewOptions on, off;
+    on.lod.pixelThreshold = off.lod.pixelThreshold = 60.0;
+    off.occlusionCulling = false;
+    const Rendered culled = renderSettled(dir, on, c), plain = renderSettled(dir, off, c);
+    ASSERT_TRUE(culled.settled && plain.settled);
+    ASSERT_FALSE(culled.image.empty());
+    const ImageComparison cmp = compareImages(culled.image, plain.image, ImageTolerance{8, 0.0005, 0.2, 256});
+    EXPECT_TRUE(cmp.passed) << cmp.summary();
+    EXPECT_EQ(plain.stats.occludedNodes, 0u);
+    EXPECT_GT(culled.stats.occludedNodes, 0u);
+    EXPECT_LT(culled.stats.render.triangles, plain.stats.render.triangles);
+    EXPECT_EQ(culled.stats.drawnNodes, plain.stats.drawnNodes) << "culling must not change the selection";
+
+    // From above (the level test's camera) nothing is hidden: every drawn node keeps pixels.
+    const Rendered high = renderSettled(dir, on, blockCamera());
+    EXPECT_EQ(high.stats.occludedNodes, 0u);
+}

@@ -35,6 +35,9 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
             found = true;
         }
     if (!found) return makeError(ErrorCode::InvalidInput, "--debug " + debug + ": expected none, level, bounds or wireframe");
+    if (occlusion == "on") v.occlusionCulling = true;
+    else if (occlusion == "off") v.occlusionCulling = false;
+    else return makeError(ErrorCode::InvalidInput, "--occlusion " + occlusion + ": expected on or off");
     v.stream.uploadBudgetMs = uploadBudgetMs;
     v.stream.byteBudget = static_cast<std::size_t>(memoryMiB * 1024.0 * 1024.0);
     v.stream.workerThreads = workers;
@@ -68,6 +71,11 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
     app.add_option("--max-draw-level", o.maxDrawLevel, "Tilesets: draw nothing coarser than this level (0: leaves "
                                                        "only; with a huge --tau every node is drawn at this level)")
         ->check(CLI::Range(0u, 65535u))->capture_default_str();
+    app.add_option("--occlusion", o.occlusion, "Tilesets: occlusion culling, on or off. On: what had visible pixels "
+                                               "last frame is drawn first, the depth is read back, and every other "
+                                               "node whose bounding box lies wholly behind it is left out (never a "
+                                               "hole; no culling on multisampled framebuffers)")
+        ->capture_default_str();
 }
 
 bool isTilesetArgument(const std::string& argument) {

@@ -23,6 +23,7 @@ struct TilesetCliOptions {
     unsigned workers = 2;
     unsigned maxLoads = 8;
     unsigned maxDrawLevel = 65535;    // nodes above this level are always refined (LodOptions::maxDrawLevel)
+    std::string occlusion = "on";     // on | off (TilesetViewOptions::occlusionCulling)
 
     Result<TilesetViewOptions> toViewOptions() const;
 };

@@ -247,6 +247,7 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         else changed |= ImGui::SliderFloat("max SSE (px)", &sse, 0.5f, 256.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
         changed |= ImGui::Combo("debug", &debug, "none\0colour by level\0bounding volumes\0wireframe\0");
         ImGui::Checkbox("wireframe overlay (all views)", &wireframeOverlay);
+        changed |= ImGui::Checkbox("occlusion culling", &options.occlusionCulling);
         if (changed) {
             options.lod.metric = metric == 0 ? LodMetric::ScreenPixels : LodMetric::ScreenSpaceError;
             options.lod.pixelThreshold = tau;
@@ -266,6 +267,9 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
                     dt > 0 ? 1.0 / dt : 0.0, st.frameCpuMs, st.selectMs, st.uploadMs);
         if (st.render.gpuMs) ImGui::Text("GPU %.2f ms (timer query)", *st.render.gpuMs);
         ImGui::Text("%zu triangles, %zu draws, %u nodes", st.render.triangles, st.render.draws, st.drawnNodes);
+        if (options.occlusionCulling)
+            ImGui::Text("occluded: %u nodes, %llu triangles (read-back %.2f ms, tests %.2f ms)", st.occludedNodes,
+                        static_cast<unsigned long long>(st.occludedTriangles), st.occlusionMs, st.occlusionTestMs);
         for (int l = 0; l < kStatLevels; ++l)
             if (st.nodesPerLevel[std::size_t(l)]) {
                 const glm::vec3 c = levelColor(l);

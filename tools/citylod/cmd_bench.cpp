@@ -316,6 +316,9 @@ Command registerBench(CLI::App& app) {
     sub->add_option("--workers", o->tiles.workers, "Decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
     sub->add_option("--max-loads", o->tiles.maxLoads, "Tile loads in flight at most")
         ->check(CLI::Range(1u, 1024u))->capture_default_str();
+    sub->add_option("--occlusion", o->tiles.occlusion, "Occlusion culling in the LoD and conflation runs, on or off "
+                                                       "(the full-detail baseline never culls: every leaf is drawn)")
+        ->capture_default_str();
     sub->footer("Frame time is wall clock until glFinish. Speed-ups are medians of per-frame ratios against the "
                 "baseline for the same camera, measured in the same run. See docs/benchmarks.md.");
     return [o] { return run(*o); };

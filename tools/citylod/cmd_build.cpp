@@ -49,6 +49,7 @@ struct BuildCliOptions {
     std::string frame = "auto";
     std::string operators;  // level policy, e.g. "level2=morphology,level3=hull" (Generalize.h)
     std::string generalizedAppearance = "projected";  // projected | class (GeneralizeContext::projectTextures)
+    std::string taxonomy;  // JSON taxonomy of the semantic operator (GeneralizeContext::taxonomy); empty: default
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t) {
@@ -66,7 +67,12 @@ std::string fingerprintOf(const BuildCliOptions& o) {
     f += "roads=" + o.roads + ";lod=" + o.lod + ";delta=" + std::to_string(o.delta) + ";mode=" + o.conflation +
          ";budget=" + std::to_string(o.budgetRatio) + ";tpp=" + std::to_string(o.trianglesPerPixel) + ";err=" + std::to_string(o.maxError) + ";tau=" + std::to_string(o.tau) +
          ";k=" + std::to_string(o.texelFactor) + ";atlas=" + std::to_string(o.maxAtlas) + ";q=" + std::to_string(o.jpegQuality) + ";leaf=" + std::to_string(o.leafTexels) +
-         ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators + ";appearance=" + o.generalizedAppearance;
+         ";children=" + std::to_string(o.maxChildren) + ";operators=" + o.operators + ";appearance=" + o.generalizedAppearance + ";taxonomy=" + o.taxonomy;
+    if (!o.taxonomy.empty()) {  // size and time, as for the cities: an edited taxonomy must not resume old tiles
+        std::error_code ec;
+        f += ":" + std::to_string(std::filesystem::file_size(o.taxonomy, ec)) + ":" +
+             std::to_string(std::filesystem::last_write_time(o.taxonomy, ec).time_since_epoch().count());
+    }
     return hashHex(std::span(reinterpret_cast<const std::uint8_t*>(f.data()), f.size()));
 }
 
@@ -75,6 +81,13 @@ Result<void> run(const BuildCliOptions& o) {
     std::unique_ptr<tbb::global_control> threads;
     if (o.threads > 0)
         threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o.threads));
+    // The taxonomy first: a bad file fails before the long read.
+    std::optional<Taxonomy> taxonomy;
+    if (!o.taxonomy.empty()) {
+        auto read = readTaxonomy(o.taxonomy);
+        if (!read) return makeError(ErrorCode::InvalidInput, "--taxonomy: " + read.error().message);
+        taxonomy = std::move(*read);
+    }
     ReadOptions ro;
     ro.lod = o.lod;
     std::vector<std::filesystem::path> paths(o.cities.begin(), o.cities.end());
@@ -133,6 +146,7 @@ Result<void> run(const BuildCliOptions& o) {
         GeneralizeContext context;
         context.clustering = &*clustering;
         context.projectTextures = o.generalizedAppearance == "projected";
+        if (taxonomy) context.taxonomy = &*taxonomy;
         auto ops = parseOperatorPolicy(o.operators, bo.hlod, context);
         if (!ops) return ops.error();
         bo.hlod.operators = std::move(*ops);
@@ -267,7 +281,13 @@ Command registerBuild(CLI::App& app) {
                                                 "default 2^(level-1)), voxel[:t] (voxelize, close/open, blur, iso-surface), hull (convex hull "
                                                 "per building), cellblock (road cell extruded "
                                                 "at the mean height, outliers apart), roof[:g] (per building: facade planes, "
-                                                "cell decomposition and roof primitives, g default 2^level m)");
+                                                "cell decomposition and roof primitives, g default 2^level m), "
+                                                "semantic[:t] (closed parts of one material closer than t metres merged, "
+                                                "closed by E(t), QEM, named by the taxonomy's lowest common ancestor; t "
+                                                "default 2^(level-1))");
+    sub->add_option("--taxonomy", o->taxonomy, "JSON taxonomy of the semantic operator, {\"parents\": {\"WallSurface\": "
+                                               "\"BuildingPart\", ...}} (default: CityGML classes, walls + roof + ground -> "
+                                               "BuildingPart -> Building, Window + Door -> Opening)");
     sub->add_option("--generalized-appearance", o->generalizedAppearance,
                     "Appearance of the meshes the --operator operators build: projected (the children's textures at "
                     "the nearest source surface, flat mean colour where a triangle spans surfaces) or class (flat "

@@ -183,6 +183,10 @@ void printTilesetFrame(const TilesetFrameStats& s) {
     std::printf("), %zu triangles, %zu draws, resident %.2f MiB in %u tiles, %u loads in flight, %llu failed\n",
                 s.render.triangles, s.render.draws, double(s.residentBytes) / (1024.0 * 1024.0), s.residentTiles,
                 s.loadsInFlight, static_cast<unsigned long long>(s.failedTiles));
+    if (s.occludedNodes > 0 || s.occlusionMs > 0.0)
+        std::printf("occlusion culling: %u of the %u nodes hidden (%llu triangles not drawn); depth read-back %.2f ms, box tests %.2f ms\n",
+                    s.occludedNodes, s.drawnNodes, static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs,
+                    s.occlusionTestMs);
 }
 
 Result<void> runTileset(const RenderOptions& o) {
@@ -235,7 +239,8 @@ Result<void> runTileset(const RenderOptions& o) {
             log = std::fopen(o.frameLog.c_str(), "w");
             if (!log) return makeError(ErrorCode::Io, o.frameLog + ": cannot write the frame log");
             std::fprintf(log, "frame,path_s,wall_ms,frame_cpu_ms,select_ms,upload_ms,triangles,draws,nodes,"
-                              "resident_mib,loads_in_flight,queued,max_level\n");
+                              "resident_mib,loads_in_flight,queued,max_level,occluded_nodes,occluded_triangles,"
+                              "readback_ms,occlusion_test_ms\n");
         }
         struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
         // --realtime: each frame shows the camera where the path has it after the wall-clock time elapsed
@@ -267,10 +272,11 @@ Result<void> runTileset(const RenderOptions& o) {
                 int maxLevel = 0;
                 for (int l = 0; l < kStatLevels; ++l)
                     if (s.nodesPerLevel[std::size_t(l)]) maxLevel = l;
-                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d\n", f, t - cameraPath->startTime(),
-                             wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs, s.render.triangles, s.render.draws,
-                             s.drawnNodes, double(s.residentBytes) / (1024.0 * 1024.0), s.loadsInFlight, s.queued,
-                             maxLevel);
+                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f\n", f,
+                             t - cameraPath->startTime(), wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs,
+                             s.render.triangles, s.render.draws, s.drawnNodes, double(s.residentBytes) / (1024.0 * 1024.0),
+                             s.loadsInFlight, s.queued, maxLevel, s.occludedNodes,
+                             static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs, s.occlusionTestMs);
                 std::fflush(log);
             }
             if (o.noImages) continue;

@@ -4,6 +4,7 @@
 #include "../gl/Buffer.h"
 #include "../gl/Texture.h"
 #include "../gl/VertexArray.h"
+#include "citylod/engine/OcclusionBuffer.h"
 #include "citylod/engine/Renderer.h"
 
 #include <vector>
@@ -40,6 +41,7 @@ struct PreparedModel::Impl {
     std::vector<PreparedPrimitive> primitives;
     std::vector<std::vector<Image>> textures;  // RGBA mip chains, level 0 first
     Box3 bounds;
+    OccludeeTree occludees;  // occludeeTree (OcclusionBuffer.h)
     std::size_t closedFeatures = 0, openFeatures = 0;
     std::size_t bytes = 0;
 };
@@ -54,6 +56,7 @@ struct GpuModel::Impl {
     std::size_t triangles = 0;
     std::size_t bytes = 0;
     Box3 bounds;
+    OccludeeTree occludees;
     std::size_t closedFeatures = 0, openFeatures = 0;  // closedFeatureVertices (Section.h)
 };
 

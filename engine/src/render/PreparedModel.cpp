@@ -1,6 +1,7 @@
 // Renderer::prepare: the CPU half of an upload (no GL), so tile streaming workers do it and the render
 // thread only copies bytes into buffers and textures. See PreparedModel in citylod/engine/Renderer.h.
 #include "GpuModelImpl.h"
+#include "citylod/engine/OcclusionBuffer.h"
 
 #include "citylod/engine/Section.h"
 
@@ -133,6 +134,7 @@ PreparedModel Renderer::prepare(const Scene& scene) {
         m.primitives.push_back(std::move(g));
     }
     m.bounds = scene.bounds;
+    m.occludees = occludeeTree(scene);
     return prepared;
 }
 

@@ -20,6 +20,7 @@ GpuModel& GpuModel::operator=(GpuModel&&) noexcept = default;
 std::size_t GpuModel::triangleCount() const { return impl_->triangles; }
 std::size_t GpuModel::gpuBytes() const { return impl_->bytes; }
 const Box3& GpuModel::bounds() const { return impl_->bounds; }
+const OccludeeTree& GpuModel::occludees() const { return impl_->occludees; }
 
 namespace {
 void enableClipDistances(int count) {
@@ -113,6 +114,7 @@ GpuModel Renderer::upload(PreparedModel&& prepared) const {
     }
     m.bytes = src.bytes;
     m.bounds = src.bounds;
+    m.occludees = std::move(src.occludees);
     return model;
 }
 
@@ -178,6 +180,38 @@ Result<void> Renderer::drawSectionCaps(std::span<const GpuModel* const> models) 
     s.stats.draws += st->draws;
     return {};
 }
+
+bool Renderer::readDepth(std::vector<float>& out) {
+    const Impl& s = *impl_;
+    const Extent e = s.sectionFrame.extent;
+    if (e.width <= 0 || e.height <= 0) return false;
+    GLint sampleBuffers = 0, depthBits = 0;
+    glGetIntegerv(GL_SAMPLE_BUFFERS, &sampleBuffers);
+    if (sampleBuffers != 0) return false;
+    if (s.sectionFrame.framebuffer == 0) {
+        glGetNamedFramebufferAttachmentParameteriv(0, GL_DEPTH, GL_FRAMEBUFFER_ATTACHMENT_DEPTH_SIZE, &depthBits);
+    } else {
+        GLint type = GL_NONE;
+        glGetNamedFramebufferAttachmentParameteriv(s.sectionFrame.framebuffer, GL_DEPTH_ATTACHMENT,
+                                                   GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE, &type);
+        depthBits = type == GL_NONE ? 0 : 24;
+    }
+    if (depthBits <= 0) return false;
+    out.resize(std::size_t(e.width) * std::size_t(e.height));
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, s.sectionFrame.framebuffer);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    glReadPixels(0, 0, e.width, e.height, GL_DEPTH_COMPONENT, GL_FLOAT, out.data());
+    return glGetError() == GL_NO_ERROR;
+}
+
+glm::dmat4 Renderer::clipFromWorld() const {
+    const Impl& s = *impl_;
+    return glm::dmat4(s.projection) * glm::translate(s.rotationView, -s.eye);
+}
+
+Extent Renderer::frameExtent() const { return impl_->sectionFrame.extent; }
 
 void Renderer::draw(const GpuModel& model) { draw(model, DrawOptions{}); }
 

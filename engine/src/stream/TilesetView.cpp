@@ -93,6 +93,69 @@ void TilesetView::setOptions(const TilesetViewOptions& options) {
 
 Box3 TilesetView::bounds() const { return nodeWorldBox(lod_.nodes[lod_.root]); }
 
+void TilesetView::drawNode(std::uint32_t n) {
+    const GpuModel* model = store_->gpu.model(n);
+    if (!model) return;  // cannot happen: drawn nodes are resident (kept for safety)
+    const int level = lod_.nodes[n].level;
+    DrawOptions d;
+    if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(level), options_.levelTintStrength);
+    renderer_->draw(*model, d);
+}
+
+bool TilesetView::nodeMayBeVisible(std::uint32_t n) const {
+    const LodNode& node = lod_.nodes[n];
+    const bool volumeVisible = node.hasBox ? occlusion_.mayBeVisible(node.box) : occlusion_.mayBeVisible(node.center, node.radius);
+    if (!volumeVisible) return false;
+    // The node's volume is mostly air above low buildings, through which what stands behind shows; the
+    // boxes of its own triangles are tight.
+    const GpuModel* model = store_->gpu.model(n);
+    return !model || treeMayBeVisible(occlusion_, model->occludees());
+}
+
+void TilesetView::drawSelection(TilesetFrameStats& st) {
+    ++frameNumber_;
+    for (const auto& [nearest, n] : drawOrder_)  // the selection per level (occlusion counted apart)
+        if (store_->gpu.model(n))
+            ++st.nodesPerLevel[static_cast<std::size_t>(std::min<int>(lod_.nodes[n].level, kStatLevels - 1))];
+    if (!options_.occlusionCulling) {
+        for (const auto& [nearest, n] : drawOrder_) drawNode(n);
+        return;
+    }
+    if (visibleFrame_.size() != lod_.nodes.size()) visibleFrame_.assign(lod_.nodes.size(), 0);
+    // Pass a: what was seen last frame (on the first frame, frameNumber_ - 1 == 0 marks everything).
+    for (const auto& [nearest, n] : drawOrder_)
+        if (visibleFrame_[n] + 1 == frameNumber_) drawNode(n);
+    const auto start = Clock::now();
+    if (!renderer_->readDepth(depthScratch_)) {
+        // No depth to test against: draw the rest and keep everything marked visible.
+        for (const auto& [nearest, n] : drawOrder_) {
+            if (visibleFrame_[n] + 1 != frameNumber_) drawNode(n);
+            visibleFrame_[n] = frameNumber_;
+        }
+        st.occlusionMs = msSince(start);
+        return;
+    }
+    const Extent extent = renderer_->frameExtent();
+    occlusion_.build(depthScratch_, extent.width, extent.height, renderer_->clipFromWorld());
+    st.occlusionMs = msSince(start);
+    // Pass b: the rest, unless hidden; marks for next frame from the same depth (a pass-a node that kept
+    // pixels is seen through its own depth; one covered by nearer pass-a nodes is not).
+    for (const auto& [nearest, n] : drawOrder_) {
+        const bool drawnInPassA = visibleFrame_[n] + 1 == frameNumber_;
+        const auto testStart = Clock::now();
+        const bool visible = nodeMayBeVisible(n);
+        st.occlusionTestMs += msSince(testStart);
+        if (visible) visibleFrame_[n] = frameNumber_;
+        if (drawnInPassA) continue;
+        if (visible) {
+            drawNode(n);
+        } else {
+            ++st.occludedNodes;
+            if (const GpuModel* model = store_->gpu.model(n)) st.occludedTriangles += model->triangleCount();
+        }
+    }
+}
+
 const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent, const Camera& camera,
                                             const RenderSettings& settings) {
     const auto start = Clock::now();
@@ -126,15 +189,7 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
         drawOrder_.push_back({glm::distance(ln.center, camera.eye) - ln.radius, n});
     }
     std::sort(drawOrder_.begin(), drawOrder_.end());
-    for (const auto& [nearest, n] : drawOrder_) {
-        const GpuModel* model = store_->gpu.model(n);
-        if (!model) continue;  // cannot happen: drawn nodes are resident (kept for safety)
-        const int level = lod_.nodes[n].level;
-        ++st.nodesPerLevel[static_cast<std::size_t>(std::min(level, kStatLevels - 1))];
-        DrawOptions d;
-        if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(level), options_.levelTintStrength);
-        renderer_->draw(*model, d);
-    }
+    drawSelection(st);
     if (settings.section.active() && settings.section.caps) {
         drawnModels_.clear();
         for (std::uint32_t n : selection_.draw)

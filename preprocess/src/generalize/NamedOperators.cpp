@@ -6,6 +6,7 @@
 
 #include "generalize/CellBlockOperator.h"
 #include "generalize/RoofPrimitives.h"
+#include "generalize/SemanticOperator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -139,7 +140,17 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
         }
         return generalize::roofPrimitiveOperator(g);
     }
-    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, roof[:g])");
+    if (name == "semantic") {
+        double t = std::ldexp(1.0, std::max(0, level - 1));
+        if (!parameter.empty()) {
+            char* end = nullptr;
+            t = std::strtod(parameter.c_str(), &end);
+            if (end == parameter.c_str() || *end != '\0' || !(t > 0.0) || !std::isfinite(t))
+                return specError(spec, "semantic's t must be a positive number of metres, e.g. semantic:0.5");
+        }
+        return generalize::semanticOperator(t, context.taxonomy ? *context.taxonomy : defaultTaxonomy(), options);
+    }
+    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, roof[:g], semantic[:t])");
 }
 
 } // namespace

@@ -8,6 +8,9 @@
 //   gabled  (quadrilateral cells) two opposite eave edges: two planes meeting in a ridge
 //   hipped  every edge an eave: equal slopes from all sides (the straight skeleton of a convex cell:
 //           hipped on a rectangle, a pyramid on a square)
+// The connecting primitives (L corner, T, cross) depend on the neighbours' primitives and are offered by
+// the neighbour rules (RoofNeighbours.cpp) with the same fit and comparison (fitRoofShape,
+// chooseRoofCandidate below).
 // Simplified, stated: the paper matches all combinations of parameter values; here the two parameters
 // of each primitive instance (eave height, slope) are fitted by least squares to the sampled heights.
 
@@ -29,22 +32,29 @@ constexpr double kMinEave = 0.5;      // metres above the ground
 constexpr double kMaxSlope = 5.67;    // tan 80°
 constexpr std::size_t kMaxSamples = 4000;
 
-double distanceToEaves(std::span<const Line2> eaves, glm::dvec2 p, int* nearest) {
-    double f = 1e300;
-    for (std::size_t i = 0; i < eaves.size(); ++i) {
-        const double d = eaves[i].eval(p);
-        if (d < f) {
-            f = d;
-            if (nearest) *nearest = int(i);
+// The rise per unit slope at p and the eave line that gives it (the active face's line; none: flat).
+double activeDistance(const std::vector<std::vector<Line2>>& wings, glm::dvec2 p, const Line2** active) {
+    double best = 0.0;
+    if (active) *active = nullptr;
+    bool any = false;
+    for (const auto& wing : wings) {
+        double f = 1e300;
+        const Line2* arg = nullptr;
+        for (const Line2& l : wing) {
+            const double d = l.eval(p);
+            if (d < f) {
+                f = d;
+                arg = &l;
+            }
+        }
+        if (arg && (!any || f > best)) {
+            best = f;
+            any = true;
+            if (active) *active = arg;
         }
     }
-    return std::max(0.0, f);
+    return std::max(0.0, any ? best : 0.0);
 }
-
-struct Candidate {
-    RoofMatch match;
-    std::vector<Line2> lines;
-};
 
 } // namespace
 
@@ -54,16 +64,89 @@ const char* roofPrimitiveName(RoofPrimitive primitive) {
     case RoofPrimitive::Shed: return "shed";
     case RoofPrimitive::Gabled: return "gabled";
     case RoofPrimitive::Hipped: return "hipped";
+    case RoofPrimitive::Connecting: return "connecting";
     }
     return "flat";
 }
 
-double RoofMatch::heightAt(std::span<const glm::dvec2> cell, glm::dvec2 p) const {
-    if (eaveEdges.empty() || slope == 0.0) return eaveZ;
-    double f = 1e300;
-    for (int e : eaveEdges) f = std::min(f, inwardEdgeLine(cell, std::size_t(e)).eval(p));
-    return eaveZ + slope * std::max(0.0, f);
+double RoofMatch::heightAt(glm::dvec2 p) const {
+    if (flat()) return eaveZ;
+    return eaveZ + slope * generalize::roofDistance(wings, p);
 }
+
+namespace generalize {
+
+bool sameLine(const Line2& a, const Line2& b) {
+    return glm::length(a.n - b.n) < 1e-7 && std::abs(a.c - b.c) < 1e-6;
+}
+
+double roofDistance(const std::vector<std::vector<Line2>>& wings, glm::dvec2 p) { return activeDistance(wings, p, nullptr); }
+
+RoofMatch fitRoofShape(std::span<const ShapeSamples> shapes, double groundZ, const RoofPrimitiveOptions& options) {
+    RoofMatch m;
+    double count = 0, sf = 0, sff = 0, sz = 0, sfz = 0;
+    bool sloped = false;
+    for (const ShapeSamples& shape : shapes) {
+        sloped = sloped || !shape.wings->empty();
+        for (const RoofSample& s : shape.samples) {
+            const double f = activeDistance(*shape.wings, s.position, nullptr);
+            count += 1.0;
+            sf += f;
+            sff += f * f;
+            sz += s.z;
+            sfz += f * s.z;
+        }
+    }
+    if (count == 0.0) {
+        m.eaveZ = groundZ + 3.0;
+        return m;
+    }
+    // Least squares z ≈ eave + slope · f.
+    const double det = count * sff - sf * sf;
+    m.eaveZ = sz / count;
+    if (sloped && det > 1e-9 * std::max(1.0, count * sff)) {
+        const double slope = (count * sfz - sf * sz) / det;
+        if (slope > 0.0) {
+            m.slope = std::min(slope, kMaxSlope);
+            m.eaveZ = (sz - m.slope * sf) / count;
+        }
+    }
+    if (m.eaveZ < groundZ + kMinEave) {
+        m.eaveZ = groundZ + kMinEave;
+        m.slope = sff > 0.0 ? std::clamp((sfz - m.eaveZ * sf) / sff, 0.0, kMaxSlope) : 0.0;
+    }
+    const double cosTolerance = std::cos(options.slopeDegrees * std::numbers::pi / 180.0);
+    double agree = 0.0, squared = 0.0;
+    for (const ShapeSamples& shape : shapes)
+        for (const RoofSample& s : shape.samples) {
+            const Line2* active = nullptr;
+            const double f = activeDistance(*shape.wings, s.position, &active);
+            glm::dvec3 normal{0, 0, 1};
+            if (active && m.slope > 0.0) {
+                const glm::dvec2 g = m.slope * active->n;  // gradient of the height
+                normal = glm::normalize(glm::dvec3(-g.x, -g.y, 1.0));
+            }
+            if (glm::dot(normal, s.normal) >= cosTolerance) agree += 1.0;
+            const double dz = s.z - (m.eaveZ + m.slope * f);
+            squared += dz * dz;
+        }
+    m.slopeScore = agree / count;
+    m.rmsHeight = std::sqrt(squared / count);
+    return m;
+}
+
+std::size_t chooseRoofCandidate(std::span<const RoofMatch> candidates) {
+    double bestScore = 0.0;
+    for (const RoofMatch& c : candidates) bestScore = std::max(bestScore, c.slopeScore);
+    double bestRms = 1e300;
+    for (const RoofMatch& c : candidates)
+        if (c.slopeScore >= bestScore - kTieScore) bestRms = std::min(bestRms, c.rmsHeight);
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+        if (candidates[i].slopeScore >= bestScore - kTieScore && candidates[i].rmsHeight <= bestRms + kTieRms) return i;
+    return 0;
+}
+
+} // namespace generalize
 
 std::vector<RoofSample> sampleRoof(const NodeMesh& building, std::span<const glm::dvec2> cell, double spacing) {
     std::vector<RoofSample> samples;
@@ -140,13 +223,19 @@ RoofMatch matchRoofPrimitive(std::span<const glm::dvec2> cell, std::span<const R
     if (samples.empty() || cell.size() < 3) return fallback;
 
     // Candidates, simplest first (the order decides near ties).
-    std::vector<Candidate> candidates;
+    std::vector<RoofMatch> candidates;
     const auto add = [&](RoofPrimitive type, std::vector<int> edges) {
-        Candidate c;
-        c.match.type = type;
-        c.match.eaveEdges = std::move(edges);
-        for (int e : c.match.eaveEdges) c.lines.push_back(inwardEdgeLine(cell, std::size_t(e)));
-        candidates.push_back(std::move(c));
+        std::vector<std::vector<Line2>> wings;
+        if (!edges.empty()) {
+            wings.emplace_back();
+            for (int e : edges) wings.back().push_back(inwardEdgeLine(cell, std::size_t(e)));
+        }
+        const generalize::ShapeSamples shape{&wings, samples};
+        RoofMatch m = generalize::fitRoofShape(std::span(&shape, 1), groundZ, options);
+        m.type = type;
+        m.eaveEdges = std::move(edges);
+        m.wings = std::move(wings);
+        candidates.push_back(std::move(m));
     };
     const int n = int(cell.size());
     add(RoofPrimitive::Flat, {});
@@ -161,60 +250,7 @@ RoofMatch matchRoofPrimitive(std::span<const glm::dvec2> cell, std::span<const R
         for (int i = 0; i < n; ++i) all.push_back(i);
         add(RoofPrimitive::Hipped, std::move(all));
     }
-
-    const double cosTolerance = std::cos(options.slopeDegrees * std::numbers::pi / 180.0);
-    const double count = double(samples.size());
-    for (Candidate& c : candidates) {
-        RoofMatch& m = c.match;
-        // Least squares z ≈ eave + slope · f.
-        double sf = 0, sff = 0, sz = 0, sfz = 0;
-        std::vector<double> f(samples.size());
-        for (std::size_t k = 0; k < samples.size(); ++k) {
-            f[k] = c.lines.empty() ? 0.0 : distanceToEaves(c.lines, samples[k].position, nullptr);
-            sf += f[k];
-            sff += f[k] * f[k];
-            sz += samples[k].z;
-            sfz += f[k] * samples[k].z;
-        }
-        const double det = count * sff - sf * sf;
-        m.slope = 0.0;
-        m.eaveZ = sz / count;
-        if (!c.lines.empty() && det > 1e-9 * std::max(1.0, count * sff)) {
-            const double slope = (count * sfz - sf * sz) / det;
-            if (slope > 0.0) {
-                m.slope = std::min(slope, kMaxSlope);
-                m.eaveZ = (sz - m.slope * sf) / count;
-            }
-        }
-        if (m.eaveZ < groundZ + kMinEave) {
-            m.eaveZ = groundZ + kMinEave;
-            m.slope = sff > 0.0 ? std::clamp((sfz - m.eaveZ * sf) / sff, 0.0, kMaxSlope) : 0.0;
-        }
-        double agree = 0.0, squared = 0.0;
-        for (std::size_t k = 0; k < samples.size(); ++k) {
-            int nearest = 0;
-            glm::dvec3 normal{0, 0, 1};
-            if (!c.lines.empty() && m.slope > 0.0) {
-                distanceToEaves(c.lines, samples[k].position, &nearest);
-                const glm::dvec2 g = m.slope * c.lines[std::size_t(nearest)].n;  // gradient of the height
-                normal = glm::normalize(glm::dvec3(-g.x, -g.y, 1.0));
-            }
-            if (glm::dot(normal, samples[k].normal) >= cosTolerance) agree += 1.0;
-            const double dz = samples[k].z - (m.eaveZ + m.slope * f[k]);
-            squared += dz * dz;
-        }
-        m.slopeScore = agree / count;
-        m.rmsHeight = std::sqrt(squared / count);
-    }
-
-    double bestScore = 0.0;
-    for (const Candidate& c : candidates) bestScore = std::max(bestScore, c.match.slopeScore);
-    double bestRms = 1e300;
-    for (const Candidate& c : candidates)
-        if (c.match.slopeScore >= bestScore - kTieScore) bestRms = std::min(bestRms, c.match.rmsHeight);
-    for (const Candidate& c : candidates)
-        if (c.match.slopeScore >= bestScore - kTieScore && c.match.rmsHeight <= bestRms + kTieRms) return c.match;
-    return candidates.front().match;
+    return candidates[generalize::chooseRoofCandidate(candidates)];
 }
 
 } // namespace citylod

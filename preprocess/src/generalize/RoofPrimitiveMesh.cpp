@@ -3,7 +3,8 @@
 // so two building cells meet along whole arrangement edges; the union is built directly instead of by
 // Booleans:
 //   ground  each cell at groundZ, facing down
-//   roof    each cell's primitive faces (the cell clipped to where one eave edge is the nearest)
+//   roof    each cell's primitive faces (the convex pieces of the cell where one eave line gives the
+//           height; a connecting piece's corners are also put on the edges of its other pieces)
 //   walls   along a cell edge, from the neighbour's roof (or the ground, outside) up to the cell's own
 //           roof wherever the cell is higher; the lower cell contributes nothing there
 // Watertightness by construction: every point where a roof profile along a shared edge bends, on either
@@ -91,6 +92,51 @@ void appendPolygon(NodeMesh& out, std::vector<glm::dvec3> ring, SemanticClass se
     for (const auto& t : s.triangles) out.indices.insert(out.indices.end(), {base + t[0], base + t[1], base + t[2]});
 }
 
+// The planar pieces of a cell's roof. With wings W and h = max_w min_{l in w} l(p), the line l of wing w
+// gives the height where l is the smallest of w's lines and, for every other wing w', some line l' of w'
+// (the smallest of w') is no larger than l: one convex clip per (w, l, choice of l' per w'). A line that
+// two wings share belongs to the first of them. Without wings: the whole cell.
+std::vector<Face> roofFaces(const std::vector<glm::dvec2>& cell, const RoofMatch& roof) {
+    std::vector<int> allTags(cell.size());
+    for (std::size_t k = 0; k < cell.size(); ++k) allTags[k] = int(k);
+    if (roof.flat()) return {Face{cell, allTags}};
+    const auto& wings = roof.wings;
+    const auto keepBelow = [](Face& f, const Line2& a, const Line2& b) {  // keep a(p) <= b(p)
+        if (!f.points.empty()) clipConvex(f.points, f.tags, Line2{a.n - b.n, a.c - b.c}, -1);
+    };
+    std::vector<Face> faces;
+    for (std::size_t w = 0; w < wings.size(); ++w)
+        for (std::size_t i = 0; i < wings[w].size(); ++i) {
+            const Line2& l = wings[w][i];
+            Face base{cell, allTags};
+            for (std::size_t j = 0; j < wings[w].size(); ++j)
+                if (j != i) keepBelow(base, l, wings[w][j]);
+            if (base.points.empty()) continue;
+            // Odometer over the other wings' choices.
+            std::vector<std::size_t> others, choice;
+            for (std::size_t v = 0; v < wings.size(); ++v)
+                if (v != w && !wings[v].empty()) others.push_back(v);
+            choice.assign(others.size(), 0);
+            for (;;) {
+                Face f = base;
+                bool owned = true;
+                for (std::size_t o = 0; o < others.size() && !f.points.empty(); ++o) {
+                    const auto& other = wings[others[o]];
+                    const Line2& lo = other[choice[o]];
+                    for (std::size_t j = 0; j < other.size(); ++j)
+                        if (j != choice[o]) keepBelow(f, lo, other[j]);
+                    if (!sameLine(lo, l)) keepBelow(f, lo, l);
+                    else if (others[o] < w) owned = false;  // the earlier wing draws it
+                }
+                if (owned && !f.points.empty()) faces.push_back(std::move(f));
+                std::size_t o = 0;
+                while (o < others.size() && ++choice[o] == wings[others[o]].size()) choice[o++] = 0;
+                if (o == others.size()) break;
+            }
+        }
+    return faces;
+}
+
 } // namespace
 
 void weldCells(std::vector<std::vector<glm::dvec2>>& cells) {
@@ -121,35 +167,16 @@ NodeMesh buildRoofPrimitiveMesh(std::span<const std::vector<glm::dvec2>> cells, 
     std::vector<std::vector<std::uint32_t>> ids(cellCount);
     for (std::size_t c = 0; c < cellCount; ++c)
         for (const glm::dvec2& p : cells[c]) ids[c].push_back(corners.id(glm::dvec3(p, 0.0)));
-    const auto height = [&](std::size_t c, glm::dvec2 p) { return roofs[c].heightAt(cells[c], p); };
+    const auto height = [&](std::size_t c, glm::dvec2 p) { return roofs[c].heightAt(p); };
     const auto corner = [&](std::uint32_t id) { return glm::dvec2(corners.point(id)); };
 
     std::map<SideKey, std::vector<std::pair<std::size_t, std::size_t>>> sides;  // -> (cell, edge)
     for (std::size_t c = 0; c < cellCount; ++c)
         for (std::size_t k = 0; k < ids[c].size(); ++k) sides[sideKey(ids[c][k], ids[c][(k + 1) % ids[c].size()])].emplace_back(c, k);
 
-    // Roof faces: the cell where eave edge e is the nearest (flat: the whole cell).
+    // Roof faces: the pieces of the cell on which one eave line gives the height (flat: the whole cell).
     std::vector<std::vector<Face>> faces(cellCount);
-    for (std::size_t c = 0; c < cellCount; ++c) {
-        const auto& cell = cells[c];
-        std::vector<int> allTags(cell.size());
-        for (std::size_t k = 0; k < cell.size(); ++k) allTags[k] = int(k);
-        const auto& eaves = roofs[c].eaveEdges;
-        if (eaves.empty() || roofs[c].slope == 0.0) {
-            faces[c].push_back(Face{cell, allTags});
-            continue;
-        }
-        for (int e : eaves) {
-            Face f{cell, allTags};
-            const Line2 le = inwardEdgeLine(cell, std::size_t(e));
-            for (int j : eaves) {
-                if (j == e || f.points.empty()) continue;
-                const Line2 lj = inwardEdgeLine(cell, std::size_t(j));
-                clipConvex(f.points, f.tags, Line2{le.n - lj.n, le.c - lj.c}, -1);  // keep dist_e <= dist_j
-            }
-            if (!f.points.empty()) faces[c].push_back(std::move(f));
-        }
-    }
+    for (std::size_t c = 0; c < cellCount; ++c) faces[c] = roofFaces(cells[c], roofs[c]);
 
     // Break points of every side, ordered from its lower corner id to its higher one.
     std::map<SideKey, std::vector<glm::dvec2>> breaks;
@@ -231,7 +258,27 @@ NodeMesh buildRoofPrimitiveMesh(std::span<const std::vector<glm::dvec2>> cells, 
             for (std::size_t m = 0; m < f.points.size(); ++m) {
                 const glm::dvec2 u = f.points[m], w = f.points[(m + 1) % f.points.size()];
                 ring.emplace_back(u, height(c, u));
-                if (f.tags[m] < 0) continue;
+                if (f.tags[m] < 0) {
+                    // Inside the cell: the corners of the cell's other faces on this edge (a connecting
+                    // piece's faces need not meet corner to corner), so the roof has no T-junctions.
+                    const glm::dvec2 dir = w - u;
+                    const double len2 = glm::dot(dir, dir);
+                    if (!(len2 > 0.0)) continue;
+                    const double len = std::sqrt(len2), tol = kWeld / len;
+                    std::vector<std::pair<double, glm::dvec2>> on;
+                    for (const Face& g : faces[c]) {
+                        if (&g == &f) continue;
+                        for (const glm::dvec2& q : g.points) {
+                            const double t = glm::dot(q - u, dir) / len2;
+                            const double off = std::abs(dir.x * (q.y - u.y) - dir.y * (q.x - u.x)) / len;
+                            if (t > tol && t < 1.0 - tol && off < kWeld) on.emplace_back(t, q);
+                        }
+                    }
+                    std::sort(on.begin(), on.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+                    for (std::size_t i = 0; i < on.size(); ++i)
+                        if (i == 0 || on[i].first - on[i - 1].first > tol) ring.emplace_back(on[i].second, height(c, on[i].second));
+                    continue;
+                }
                 const auto k = std::size_t(f.tags[m]);
                 const glm::dvec2 a = corner(ids[c][k]), dir = corner(ids[c][(k + 1) % n]) - a;
                 const double len2 = glm::dot(dir, dir);

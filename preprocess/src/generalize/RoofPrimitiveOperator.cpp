@@ -1,7 +1,8 @@
 // Roof-primitive generalization of single buildings (Kada, "Generalisation of 3D building models by cell
 // decomposition and primitive instancing", seed 003): facade planes (FacadePlanes.cpp) -> ground plan cell
 // decomposition (CellDecomposition.cpp) -> one roof primitive per building cell (RoofPrimitiveMatch.cpp)
-// -> the union as one closed mesh (RoofPrimitiveMesh.cpp); and the `roof` HLOD operator, which applies it
+// -> neighbour rules: connecting pieces, continued ridges, common heights (RoofNeighbours.cpp) -> the union
+// as one closed mesh (RoofPrimitiveMesh.cpp); and the `roof` HLOD operator, which applies it
 // to every building (feature id) of a node.
 
 #include "generalize/RoofPrimitives.h"
@@ -22,7 +23,7 @@ namespace {
 // heights alternate high-low-high-low by a few centimetres (real LoD2 roofs measured part by part) would
 // make two diagonal cells touch along a vertical edge, a non-manifold union.
 void levelFlatNeighbours(const std::vector<std::vector<glm::dvec2>>& cells, std::vector<RoofMatch>& roofs, double tolerance) {
-    const auto flat = [&](std::size_t c) { return roofs[c].eaveEdges.empty() || roofs[c].slope == 0.0; };
+    const auto flat = [&](std::size_t c) { return roofs[c].flat(); };
     std::vector<std::size_t> parent(cells.size());
     for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
     const auto find = [&](std::size_t x) {
@@ -78,16 +79,17 @@ bool flattenAlternatingCorners(const std::vector<std::vector<glm::dvec2>>& cells
         }
         std::sort(order.begin(), order.end());
         double h[4];
-        for (int i = 0; i < 4; ++i) h[i] = roofs[order[std::size_t(i)].second].heightAt(cells[order[std::size_t(i)].second], v);
+        for (int i = 0; i < 4; ++i) h[i] = roofs[order[std::size_t(i)].second].heightAt(v);
         const bool alternating = std::min(h[0], h[2]) > std::max(h[1], h[3]) + 1e-6 || std::min(h[1], h[3]) > std::max(h[0], h[2]) + 1e-6;
         if (!alternating) continue;
-        const bool alreadyFlat = std::all_of(order.begin(), order.end(), [&](const auto& o) { return roofs[o.second].eaveEdges.empty(); });
+        const bool alreadyFlat = std::all_of(order.begin(), order.end(), [&](const auto& o) { return roofs[o.second].wings.empty(); });
         double sum = 0.0, area = 0.0;
         for (const auto& [angle, c] : order) {
             RoofMatch& r = roofs[c];
             if (!alreadyFlat) r.eaveZ = meanHeights[c];
             r.type = RoofPrimitive::Flat;
             r.eaveEdges.clear();
+            r.wings.clear();
             r.slope = 0.0;
             const double a = std::abs(generalize::signedArea(cells[c]));
             sum += a * r.eaveZ;
@@ -166,13 +168,16 @@ Result<RoofGeneralization> roofPrimitiveGeneralize(const NodeMesh& building, con
 
     const double spacing = options.sampleSpacing > 0.0 ? options.sampleSpacing : std::clamp(options.distance / 4.0, 0.25, 1.0);
     std::vector<double> meanHeights;
+    std::vector<std::vector<RoofSample>> cellSamples;
     for (const auto& polygon : polygons) {
-        const std::vector<RoofSample> samples = sampleRoof(building, polygon, spacing);
+        std::vector<RoofSample> samples = sampleRoof(building, polygon, spacing);
         result.roofs.push_back(matchRoofPrimitive(polygon, samples, result.groundZ, options));
         double sum = 0.0;
         for (const RoofSample& s : samples) sum += s.z;
         meanHeights.push_back(samples.empty() ? result.roofs.back().eaveZ : std::max(result.groundZ + 0.5, sum / double(samples.size())));
+        cellSamples.push_back(std::move(samples));
     }
+    if (options.neighbourRules) generalize::applyRoofNeighbourRules(polygons, cellSamples, result.roofs, result.groundZ, options);
     levelFlatNeighbours(polygons, result.roofs, options.distance / 2.0);
     for (int pass = 0; pass < 3; ++pass)  // own means, then common heights, then a check that none is left
         if (!flattenAlternatingCorners(polygons, result.roofs, meanHeights, options.distance / 2.0)) break;

@@ -9,12 +9,35 @@
 
 namespace citylod::generalize {
 
-// The line dot(n, p) = c; eval > 0 on the side n points to (n need not be unit).
-struct Line2 {
-    glm::dvec2 n{1.0, 0.0};
-    double c = 0.0;
-    double eval(glm::dvec2 p) const { return n.x * p.x + n.y * p.y - c; }
+// The line dot(n, p) = c; eval > 0 on the side n points to (n need not be unit here).
+using Line2 = RoofLine;
+
+// Lines closer than 1e-7 (normal) and 1e-6 m (offset): the same eave line computed from two cells.
+bool sameLine(const Line2& a, const Line2& b);
+
+// max(0, max over wings of min over the wing's lines of eval(p)): the roof's rise over eaveZ per unit slope.
+double roofDistance(const std::vector<std::vector<Line2>>& wings, glm::dvec2 p);
+
+// One cell's samples under a roof shape (wings), for fitting one eave height and slope to several cells.
+struct ShapeSamples {
+    const std::vector<std::vector<Line2>>* wings = nullptr;
+    std::span<const RoofSample> samples;
 };
+
+// Least-squares eave height and slope (eaves at least 0.5 m above groundZ, slope <= tan 80°) of the
+// shapes over all their samples together, with slopeScore and rmsHeight over them; `type`, `wings` and
+// `eaveEdges` of the result are left empty for the caller. No samples: eaveZ = groundZ + 3 m, slope 0.
+RoofMatch fitRoofShape(std::span<const ShapeSamples> shapes, double groundZ, const RoofPrimitiveOptions& options);
+
+// The matcher's choice among fitted candidates (simplest first): the highest slope score; within 5 % of it
+// the lowest RMS height error, and within 5 cm of that the earliest. Returns an index; candidates non-empty.
+std::size_t chooseRoofCandidate(std::span<const RoofMatch> candidates);
+
+// Step 4b, the neighbour rules (RoofNeighbours.cpp): connecting pieces at junctions, one roof per ridge
+// chain, common heights per connected roof. `cells` welded, convex, counter-clockwise; `samples[c]` and
+// `roofs[c]` (matchRoofPrimitive's) per cell; changes `roofs` in place.
+void applyRoofNeighbourRules(std::span<const std::vector<glm::dvec2>> cells, std::span<const std::vector<RoofSample>> samples,
+                             std::vector<RoofMatch>& roofs, double groundZ, const RoofPrimitiveOptions& options);
 
 // Signed area (counter-clockwise positive), m².
 double signedArea(std::span<const glm::dvec2> polygon);

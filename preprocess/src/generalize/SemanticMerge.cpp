@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
 
@@ -78,8 +80,9 @@ Result<std::vector<MergedComponent>> semanticMerge(const std::vector<SemanticCom
     if (all.empty()) return makeError(ErrorCode::InvalidInput, "semantic merge: every component is empty");
     voxel::GridFrame frame;
     frame.angle = mainAxisAngle(all);
-    frame.step = options.t / 8.0;
-    const int r = 4;  // t = 8 steps: E(t) reaches 4 cells
+    frame.step = options.gridStep > 0.0 ? options.gridStep : options.t / 8.0;
+    // E(t) reaches t/2 on every side: 4 cells at the default step t/8, at least one on a coarser grid.
+    const int r = std::max(1, int(std::lround(options.t / (2.0 * frame.step))));
     glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
     for (const auto& p : all.positions) {
         lo = glm::min(lo, frame.toFrame(p));
@@ -129,7 +132,7 @@ Result<std::vector<MergedComponent>> semanticMerge(const std::vector<SemanticCom
             source.append(components[std::size_t(m)].mesh);
             names.push_back(components[std::size_t(m)].semantic);
         }
-        if (members.size() > 1) {
+        if (members.size() > 1 || options.closeSingles) {
             voxel::dilate(united, r);
             voxel::erode(united, r);
         }

@@ -61,6 +61,7 @@ TilesetViewOptions runViewOptions(const BenchSetup& setup, const RunConfig& conf
     }
     if (config.kind == citylod::bench::RunKind::FullDetail) {
         o.lod.cull = false;
+        o.occlusionCulling = false;  // full detail means every leaf drawn
         o.lod.maxDrawLevel = 0;
     } else if (config.kind == citylod::bench::RunKind::ConflationOnly) {
         o.lod.maxDrawLevel = 1;

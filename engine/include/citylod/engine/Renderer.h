@@ -17,6 +17,8 @@
 
 namespace citylod {
 
+struct OccludeeTree;  // OcclusionBuffer.h
+
 struct RenderSettings {
     glm::vec3 sunDirection = glm::normalize(glm::vec3(0.35f, -0.55f, 0.76f));  // towards the sun, world frame
     glm::vec3 horizonColor{0.78f, 0.85f, 0.93f};  // linear; also the fog colour
@@ -56,6 +58,8 @@ public:
     std::size_t triangleCount() const;
     std::size_t gpuBytes() const;
     const Box3& bounds() const;
+    // Boxes that together contain every triangle (occludeeTree in OcclusionBuffer.h), for occlusion tests.
+    const OccludeeTree& occludees() const;
 
     struct Impl;
     Impl& impl() { return *impl_; }
@@ -115,6 +119,13 @@ public:
     // models (those drawn this frame; each is tested against each plane). Call after the models, before
     // endFrame. Errors (an id target that cannot be created) are returned; the frame stays valid.
     Result<void> drawSectionCaps(std::span<const GpuModel* const> models);
+    // Depth of what was drawn so far this frame, for occlusion culling (OcclusionBuffer.h): width*height
+    // window-space depths in [0, 1], bottom row first, into `out` (resized). It waits for the GPU to finish
+    // the draws so far. False, with `out` untouched, when the framebuffer is multisampled (its depth
+    // cannot be read directly) or has no depth. clipFromWorld() is the matrix the depth was drawn with.
+    bool readDepth(std::vector<float>& out);
+    glm::dmat4 clipFromWorld() const;
+    Extent frameExtent() const;  // of the current frame (beginFrame's extent)
     FrameStats endFrame();
     // Waits for the GPU to finish and returns the GPU time of every frame still in flight, newest last.
     std::optional<double> finishAndCollectGpuTime();

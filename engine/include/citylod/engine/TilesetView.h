@@ -6,6 +6,15 @@
 //   3. TileStreamer::request     - the queue is replaced (stale requests cancelled), LRU eviction that
 //                                  spares the draw set
 //   4. Renderer                  - one GpuModel per drawn node, camera-relative, plus debug views
+//      With occlusion culling (TilesetViewOptions::occlusionCulling, on by default) the draw set goes out
+//      in two passes, front to back within each (two-pass occlusion culling, as GPU-driven renderers do):
+//        a. nodes that had visible pixels last frame are drawn;
+//        b. the depth buffer is read back into an OcclusionBuffer (max-depth pyramid, CPU);
+//        c. every other node of the draw set is tested against it and drawn unless its bounding box lies
+//           wholly behind what pass (a) drew; every node's "visible" mark for the next frame is set
+//           from the same test.
+//      A node is only left out when this frame's own depth hides it, so culling never opens a hole, and
+//      last frame's answer only decides the order. Multisampled framebuffers are not read: no culling.
 // The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
 // the same cut for the same camera and residency. All calls are for the GL thread; the view must be
 // destroyed there too (it frees GPU resources), and before the Renderer it was opened with.
@@ -18,6 +27,7 @@
 #include "citylod/core/Tileset.h"
 #include "citylod/engine/CameraPath.h"
 #include "citylod/engine/LodSelector.h"
+#include "citylod/engine/OcclusionBuffer.h"
 #include "citylod/engine/Renderer.h"
 #include "citylod/engine/TileStreamer.h"
 
@@ -44,6 +54,7 @@ struct TilesetViewOptions {
     StreamerOptions stream;
     DebugView debug = DebugView::None;
     float levelTintStrength = 0.7f;  // share of the albedo the level colour replaces (DebugView::Level)
+    bool occlusionCulling = true;    // two-pass depth occlusion culling (see the top of this file)
 };
 
 constexpr int kStatLevels = 16;  // nodesPerLevel entries; deeper levels count in the last one
@@ -62,6 +73,10 @@ struct TilesetFrameStats {
     std::uint32_t loadCandidates = 0; // nodes the selector still wanted loaded this frame
     std::uint64_t failedTiles = 0;
     bool settled = false;             // see TilesetView::settled
+    std::uint32_t occludedNodes = 0;      // of the draw set: hidden behind this frame's depth, not drawn
+    std::uint64_t occludedTriangles = 0;  // their triangles
+    double occlusionMs = 0.0;             // depth read-back (waiting for the GPU to finish pass a) and pyramid
+    double occlusionTestMs = 0.0;         // box tests of the draw set
 };
 
 class TilesetView {
@@ -95,6 +110,9 @@ public:
 private:
     TilesetView() = default;
     struct Store;
+    void drawSelection(TilesetFrameStats& st);  // drawOrder_, with occlusion culling
+    void drawNode(std::uint32_t node);
+    bool nodeMayBeVisible(std::uint32_t node) const;  // against occlusion_
 
     TilesetViewOptions options_;
     Renderer* renderer_ = nullptr;
@@ -108,6 +126,10 @@ private:
     std::vector<glm::dvec3> lineScratch_;
     std::vector<std::pair<double, std::uint32_t>> drawOrder_;  // (nearest sphere distance, node), reused
     std::vector<const GpuModel*> drawnModels_;  // section caps input, reused
+    OcclusionBuffer occlusion_;
+    std::vector<float> depthScratch_;
+    std::vector<std::uint32_t> visibleFrame_;  // per node: the last frame in which it had visible pixels
+    std::uint32_t frameNumber_ = 0;
     bool capErrorLogged_ = false;
 };
 

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <span>
 #include <string>
@@ -133,10 +134,73 @@ struct MergedComponent {
 
 struct SemanticMergeOptions {
     double t = 0.1;                    // structuring element, metres (the joint size)
-    std::size_t maxCells = 32u << 20;  // of the shared grid; larger inputs are an error
+    // Grid step in metres; 0: t / 8. A coarser step approximates E(t) by max(1, round(t / (2 step))) cells on
+    // every side (the `semantic` operator coarsens large groups to fit maxCells).
+    double gridStep = 0.0;
+    // Also close components that merge with nothing (the feature elimination of §4.3 and the post-processing
+    // closing of §4.3's last paragraph: grooves and holes narrower than t are filled in every part).
+    bool closeSingles = false;
+    std::size_t maxCells = 32u << 20;  // of the shared grid times the components; larger inputs are an error
 };
 Result<std::vector<MergedComponent>> semanticMerge(const std::vector<SemanticComponent>& components, const Taxonomy& taxonomy,
                                                    const SemanticMergeOptions& options = {});
+
+// The taxonomy the `semantic` operator uses unless `citylod build --taxonomy FILE` gives one (CityGML
+// classes): GroundSurface, WallSurface, RoofSurface, ClosureSurface, OuterFloorSurface, OuterCeilingSurface
+// -> BuildingPart -> Building -> CityObject; Window, Door -> Opening -> WallSurface; InteriorWallSurface,
+// FloorSurface, CeilingSurface -> Room -> Building; BuildingInstallation -> Building; TINRelief, Road, Other
+// -> CityObject.
+const Taxonomy& defaultTaxonomy();
+// The taxonomy (CityGML) name of a surface class: "WallSurface", "Window", "BuildingInstallation", "Other", ...
+std::string taxonomyName(SemanticClass c);
+
+// Semantic generalization of one node's mesh (the `semantic` operator, seed 000 §4.2–4.4 plus the closing
+// and QEM post-processing):
+//   components  the mesh is cut into pieces joined by edges of exactly two triangles (corners welded by exact
+//               position; at an edge of more triangles only triangles of one feature join, so touching
+//               buildings stay apart); a piece that bounds solids (every edge traversed as often one way as
+//               the other, or the unbalanced ones cancelling along their lines (T-junctions), positive
+//               volume: a closed mesh, BuildingParts sharing wall faces) is a component (pieces that fail
+//               are retried as the union of their feature's failing pieces), named by the lowest common ancestor of its triangles' classes (taxonomyName),
+//               with the material materialOf(feature) of its largest feature (by area)
+//   merging     same-material components whose boxes come closer than t are grouped; each group goes
+//               through semanticMerge (closeSingles) on a grid of step gridStep, coarsened until cells x
+//               components fit maxCells; every merged part is QEM-simplified to budgetRatio x its members'
+//               triangles (the target doubled until the result is closed, as the morphology operator does)
+//   classes     a part whose LCA is a surface class (semanticClassFromName) gets it on every vertex; above
+//               the surface level (BuildingPart, Building, Opening) each triangle keeps the class of its
+//               nearest input triangle, so roofs stay roofs in the tile's _SEMANTIC attribute
+//   fallbacks   (counted) pieces that bound no solid are copied unchanged (keptOpen); a group whose merge
+//               fails, or a part that comes out empty or not closed, keeps its input pieces
+//               (fallbackGroups); a part of one component (nothing merged) whose closed result has at least
+//               its input's triangles keeps its input, QEM-simplified the same way (unchangedSingles: voxel
+//               staircases on pitched roofs would add detail, not remove it)
+// So every merged part is closed, and the output is closed wherever the input was. InvalidInput when t <= 0.
+struct SemanticGeneralizeOptions {
+    double t = 1.0;                    // structuring element E(t), metres
+    // Voxel size, metres; 0: t / 2, as the morphology operator (E(t) then reaches exactly one cell; finer
+    // steps cost cells and staircase triangles on pitched roofs that QEM must remove again).
+    double gridStep = 0.0;
+    std::size_t maxCells = 16u << 20;  // per group: grid cells x components
+    double budgetRatio = 0.5;          // QEM target per merged part, of its members' input triangles
+    double maxSimplifyError = 0.02;    // meshoptimizer target_error (relative)
+};
+struct SemanticPart {
+    std::string semantic;              // LCA of the members' classes ("" when the taxonomy joins none)
+    int material = -1;
+    std::size_t members = 0;           // input components merged into it
+    std::size_t firstTriangle = 0, triangleCount = 0;  // its triangles in SemanticGeneralization::mesh
+};
+struct SemanticGeneralization {
+    NodeMesh mesh;                     // the generalized parts first (in `parts` order), then the kept pieces
+    std::vector<SemanticPart> parts;
+    std::size_t components = 0;        // input pieces that bound solids
+    std::size_t keptOpen = 0;          // input pieces copied unchanged because they bound none
+    std::size_t fallbackGroups = 0;    // groups kept as their input
+    std::size_t unchangedSingles = 0;  // parts of one component whose result was not simpler: input kept
+};
+Result<SemanticGeneralization> semanticGeneralize(const NodeMesh& mesh, const std::function<int(std::uint32_t feature)>& materialOf,
+                                                  const Taxonomy& taxonomy, const SemanticGeneralizeOptions& options = {});
 
 // ---------------------------------------------------------------------------------------------------
 // Convex hull (seed 001 §21.3.2): one hull per feature id (building), or one for the whole mesh.
@@ -205,9 +269,15 @@ Result<CellBlockResult> cellBlock(const FootprintPolygon& cell, std::span<const 
 //      would touch along a vertical edge, which is not a 2-manifold)
 // Simplified, stated: the parameters of a primitive (eave height, slope) are fitted by least squares, not
 // searched exhaustively; buffers grow from the most important element one element at a time; the overlap
-// is exact (Clipper), the roof comparison sampled; connecting primitives, neighbour rules, multiple
-// primitive matching (§6.3) and typification (§6.4) are not implemented: each cell gets its own roof and
-// height steps between cells become walls.
+// is exact (Clipper), the roof comparison sampled.
+//   4b. neighbour rules (§6.2-6.3, RoofNeighbours.cpp): a quadrilateral cell into which the ridges of two
+//      or more similar wings enter (L corner, T, cross) is offered connecting pieces (every wing continued
+//      into it, ending in a gable or a hip) and keeps one when it matches its samples better; chains of
+//      wing cells along one ridge (same eave lines, eaves within g/2, pitch within 10°) become one roof
+//      with one ridge, hipped or gabled at its free ends, open where it meets a connecting piece; each
+//      connected roof then gets one eave height and slope (least squares over all its samples), so ridges
+//      meet. Multiple primitive matching by joining cells (§6.3's exhaustive search) and typification
+//      (§6.4) are not implemented; height steps between unrelated cells become walls.
 
 struct RoofPrimitiveOptions {
     double distance = 2.0;            // generalisation distance g, metres (> 0)
@@ -217,6 +287,7 @@ struct RoofPrimitiveOptions {
     double overlap = 0.5;             // §4.4: building cell when this share of it lies in the ground plan
     double slopeDegrees = 10.0;       // §6.2: a sample agrees with a primitive when the normals differ less
     double sampleSpacing = 0.0;       // roof samples, metres; 0: clamp(g / 4, 0.25 m, 1 m)
+    bool neighbourRules = true;       // step 4b: connecting pieces, continued ridges, common heights
 };
 
 struct FacadePlane {
@@ -241,8 +312,18 @@ struct GroundCell {
 std::vector<GroundCell> decomposeGroundPlan(const NodeMesh& building, std::span<const FacadePlane> planes,
                                             const RoofPrimitiveOptions& options = {});
 
-enum class RoofPrimitive : std::uint8_t { Flat, Shed, Gabled, Hipped };
-const char* roofPrimitiveName(RoofPrimitive primitive);  // "flat", "shed", "gabled", "hipped"
+// Connecting: the junction piece of two or more gabled / hipped wings (seed 003 Fig. 11's connecting
+// elements: L corner, T, cross), whose wings continue the neighbours' gable profiles into the cell.
+enum class RoofPrimitive : std::uint8_t { Flat, Shed, Gabled, Hipped, Connecting };
+const char* roofPrimitiveName(RoofPrimitive primitive);  // "flat", "shed", "gabled", "hipped", "connecting"
+
+// A vertical eave plane of a roof: dot(n, p) = c, n unit and pointing under the roof, so eval(p) is the
+// horizontal distance from the eave line, metres, positive on the roof's side.
+struct RoofLine {
+    glm::dvec2 n{1.0, 0.0};
+    double c = 0.0;
+    double eval(glm::dvec2 p) const { return n.x * p.x + n.y * p.y - c; }
+};
 
 struct RoofSample {
     glm::dvec2 position{0.0};
@@ -257,14 +338,20 @@ std::vector<RoofSample> sampleRoof(const NodeMesh& building, std::span<const glm
 struct RoofMatch {
     RoofPrimitive type = RoofPrimitive::Flat;
     // The cell edges the roof rises from (edge i runs from polygon[i] to polygon[i+1]): none (flat), one
-    // (shed), two opposite ones (gabled) or all (hipped). The roof height at p is
-    // eaveZ + slope · min over these edges of the distance from p to the edge's line.
+    // (shed), two opposite ones (gabled) or all (hipped); after the neighbour rules the cell edges that lie
+    // on an eave line of `wings` (a connecting piece: the edges its wings run along).
     std::vector<int> eaveEdges;
+    // The geometry: the roof height at p is eaveZ + slope · max(0, max over wings of min over the wing's
+    // lines of line.eval(p)). A per-cell primitive has one wing, the lines of its eave edges; a wing
+    // continued over neighbouring cells keeps the lines of the whole run (one ridge); a connecting piece has
+    // one wing per neighbour whose ridge enters it. Flat: no wings.
+    std::vector<std::vector<RoofLine>> wings;
     double eaveZ = 0.0;        // absolute height of the eaves, metres
     double slope = 0.0;        // rise per metre (tan of the pitch), >= 0
     double slopeScore = 0.0;   // share of samples within slopeDegrees of the primitive's normal
     double rmsHeight = 0.0;    // RMS height difference over the samples, metres
-    double heightAt(std::span<const glm::dvec2> cell, glm::dvec2 p) const;
+    bool flat() const { return wings.empty() || slope == 0.0; }
+    double heightAt(glm::dvec2 p) const;
 };
 
 // Step 4 for one cell. Without samples the cell gets a flat roof at groundZ + 3 m (score 0). Eaves stay at
@@ -303,12 +390,17 @@ Result<RoofGeneralization> roofPrimitiveGeneralize(const NodeMesh& building, con
 //   roof[:g]          roof primitives per building (roofPrimitiveGeneralize, feature ids split the children's
 //                     union into buildings), g default 2^level m; a building whose result is not closed keeps
 //                     its input triangles
+//   semantic[:t]      semantic merging (semanticGeneralize) of the children's union, t default 2^(level-1) m;
+//                     material = the CityModel material of each building's walls (largest wall area; its wall
+//                     texture when it has none), taxonomy GeneralizeContext::taxonomy or defaultTaxonomy()
 struct GeneralizeContext {
     const ClusteringResult* clustering = nullptr;  // must outlive the operators
     // Appearance of the generalized meshes: true (the default, chosen by measurement in docs/benchmarks.md)
     // projects the children's textures onto every operator's output (projectAppearance); false keeps the flat
     // per-class colours (applyClassColours). `citylod build --generalized-appearance projected|class`.
     bool projectTextures = true;
+    // Taxonomy of the `semantic` operator (copied into it); null: defaultTaxonomy().
+    const Taxonomy* taxonomy = nullptr;
 };
 Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
                                    const GeneralizeContext& context = {});

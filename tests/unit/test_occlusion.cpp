@@ -1,0 +1,153 @@
+// OcclusionBuffer (engine/include/citylod/engine/OcclusionBuffer.h) on hand-made depth images. The camera
+// looks down -z from the origin with a 90-degree field of view on a square viewport, so the world point
+// (x, y, -z) lands at pixel ((x/z + 1)/2 * W, (y/z + 1)/2 * H) and its depth is fixed by z alone: the
+// tests build boxes and "drawn" depth at chosen distances and know where each box falls.
+#include "citylod/engine/OcclusionBuffer.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <vector>
+
+using namespace citylod;
+
+namespace {
+
+constexpr int kSize = 64;
+constexpr double kNear = 1.0, kFar = 1000.0;
+
+glm::dmat4 clipFromWorld() {
+    // View = identity: the eye at the origin looking down -z, y up.
+    return glm::perspective(glm::radians(90.0), 1.0, kNear, kFar);
+}
+
+// Window depth of a point at distance z in front of the eye (GL: (ndc.z + 1) / 2).
+float depthAt(double z) {
+    const glm::dvec4 c = clipFromWorld() * glm::dvec4(0.0, 0.0, -z, 1.0);
+    return float(c.z / c.w * 0.5 + 0.5);
+}
+
+OrientedBox box(glm::dvec3 center, glm::dvec3 half) {
+    OrientedBox b;
+    b.center = center;
+    b.halfAxes = glm::dmat3(glm::dvec3(half.x, 0, 0), glm::dvec3(0, half.y, 0), glm::dvec3(0, 0, half.z));
+    return b;
+}
+
+// Depth image: far plane (1) everywhere, `z` inside the pixel rectangle [x0, x1) x [y0, y1).
+std::vector<float> depthImage(int x0, int y0, int x1, int y1, double z) {
+    std::vector<float> d(kSize * kSize, 1.0f);
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) d[std::size_t(y * kSize + x)] = depthAt(z);
+    return d;
+}
+
+} // namespace
+
+TEST(OcclusionBuffer, BoxBehindAWallIsHiddenInFrontOfItVisible) {
+    OcclusionBuffer ob;
+    ob.build(depthImage(0, 0, kSize, kSize, 10.0), kSize, kSize, clipFromWorld());  // a wall at 10 m
+    // A 2 m cube at 20-22 m straight ahead: behind the wall.
+    EXPECT_FALSE(ob.mayBeVisible(box({0, 0, -21}, {1, 1, 1})));
+    // The same cube at 5-7 m: in front of the wall.
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, -6}, {1, 1, 1})));
+    // A cube that reaches through the wall (8-12 m): its nearest point is in front.
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, -10}, {1, 1, 2})));
+    // Spheres are tested as their cubes.
+    EXPECT_FALSE(ob.mayBeVisible(glm::dvec3(0, 0, -30), 2.0));
+}
+
+TEST(OcclusionBuffer, AGapInTheWallKeepsTheBoxVisible) {
+    // The wall covers the left half only (pixels x < 32). A 2 m cube at x = -10 m, 39-41 m away, projects
+    // to x = (x/z + 1)/2 * 64 between 23.0 and 25.0 px: behind the wall. The mirrored cube at x = +10 m
+    // projects to 39.0-41.0 px, where nothing is drawn.
+    OcclusionBuffer ob;
+    ob.build(depthImage(0, 0, 32, kSize, 10.0), kSize, kSize, clipFromWorld());
+    EXPECT_FALSE(ob.mayBeVisible(box({-10, 0, -40}, {1, 1, 1})));
+    EXPECT_TRUE(ob.mayBeVisible(box({10, 0, -40}, {1, 1, 1})));
+    // A cube straddling the edge of the wall (30.8-33.2 px) sees past it.
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, -40}, {1.5, 1, 1})));
+}
+
+TEST(OcclusionBuffer, OneRowOfSkyAboveAThinBoxIsEnough) {
+    // A wide, flat box 99-101 m away (40 m wide, 2 m tall): x from 25.5 to 38.5 px, y from 31.7 to
+    // 32.3 px, so rows 31 and 32 are the only ones it can reach (with half a pixel of rounding margin).
+    // A wall over rows 28..33 hides it; one that stops below row 32 (row 32 shows the far plane) does
+    // not. The pyramid level is chosen by the number of cells, not by the longer side: 4 cells across
+    // its width would be 4-pixel cells reaching rows 28..35.
+    const OrientedBox flat = box({0, 0, -100}, {20, 1, 1});
+    OcclusionBuffer covered, gap;
+    covered.build(depthImage(0, 28, kSize, 34, 50.0), kSize, kSize, clipFromWorld());
+    gap.build(depthImage(0, 28, kSize, 32, 50.0), kSize, kSize, clipFromWorld());
+    EXPECT_FALSE(covered.mayBeVisible(flat));
+    EXPECT_TRUE(gap.mayBeVisible(flat));
+}
+
+TEST(OcclusionBuffer, BoxesReachingTheEyeSideAndUnbuiltBuffersAreVisible) {
+    OcclusionBuffer ob;
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, -21}, {1, 1, 1}))) << "nothing read back yet";
+    ob.build(depthImage(0, 0, kSize, kSize, 10.0), kSize, kSize, clipFromWorld());
+    // A box from 0.5 m to 40 m crosses the near plane (1 m): no bound on its depth.
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, -20.25}, {1, 1, 19.75})));
+    // A box behind the eye.
+    EXPECT_TRUE(ob.mayBeVisible(box({0, 0, 20}, {1, 1, 1})));
+}
+
+namespace {
+// A triangle spanning [x0, x0 + 2] x [y0, y0 + 2] at height z (corner heights z, z, z + dz).
+void addTriangle(MeshPrimitive& p, glm::vec3 at, float dz) {
+    const auto base = std::uint32_t(p.positions.size());
+    p.positions.insert(p.positions.end(), {at, at + glm::vec3(2, 0, 0), at + glm::vec3(0, 2, dz)});
+    p.indices.insert(p.indices.end(), {base, base + 1, base + 2});
+}
+} // namespace
+
+TEST(OcclusionBuffer, OccludeeTreeLeavesContainEveryTriangleAndSplitAGroup) {
+    // Two 2 m triangles 100 m apart in x: 102 m of content cut into columns no narrower than 8 m gives an
+    // 8 x 8 grid (12.75 m columns; 16 would be 6.4 m), so they land in different columns: two leaves,
+    // each holding its triangle's three corners, and a root holding both.
+    Scene s;
+    MeshPrimitive p;
+    p.origin = {1000.0, 2000.0, 0.0};
+    addTriangle(p, {0, 0, 0}, 5);
+    addTriangle(p, {100, 0, 0}, 7);
+    s.primitives.push_back(p);
+    s.recomputeBounds();
+    const OccludeeTree tree = occludeeTree(s);
+    const std::vector<Box3> leaves = tree.leaves();
+    ASSERT_EQ(leaves.size(), 2u);
+    for (const glm::vec3& v : p.positions) {
+        const glm::dvec3 w = p.origin + glm::dvec3(v);
+        int inside = 0;
+        for (const Box3& b : leaves)
+            inside += (w.x >= b.min.x && w.x <= b.max.x && w.y >= b.min.y && w.y <= b.max.y && w.z >= b.min.z && w.z <= b.max.z);
+        EXPECT_EQ(inside, 1) << "vertex " << w.x << "," << w.y << "," << w.z;
+    }
+    // Both leaves are 2 m wide: the air between the triangles belongs to neither. The root is everything.
+    for (const Box3& b : leaves) EXPECT_NEAR(b.size().x, 2.0, 1e-9);
+    EXPECT_NEAR(tree.boxes[0].size().x, 102.0, 1e-9);
+    EXPECT_NEAR(tree.boxes[0].max.z, 7.0, 1e-9);
+    EXPECT_TRUE(occludeeTree(Scene{}).empty());
+}
+
+TEST(OcclusionBuffer, ATileIsHiddenOnlyWhenAllItsLeavesAre) {
+    // In the test camera's frame (looking down -z): a triangle 40 m away at x = -11..-9 (behind a wall
+    // over the left half of the image, see AGapInTheWallKeepsTheBoxVisible) and one at x = 9..11 (open).
+    OcclusionBuffer leftWall, fullWall;
+    leftWall.build(depthImage(0, 0, 32, kSize, 10.0), kSize, kSize, clipFromWorld());
+    fullWall.build(depthImage(0, 0, kSize, kSize, 10.0), kSize, kSize, clipFromWorld());
+    const auto tileOf = [](std::initializer_list<glm::vec3> corners) {
+        Scene s;
+        MeshPrimitive p;
+        for (const glm::vec3& c : corners) addTriangle(p, c, 0);
+        s.primitives.push_back(p);
+        s.recomputeBounds();
+        return occludeeTree(s);
+    };
+    const OccludeeTree left = tileOf({{-11, -1, -40}}), both = tileOf({{-11, -1, -40}, {9, -1, -40}});
+    EXPECT_FALSE(treeMayBeVisible(leftWall, left));
+    // The root box of `both` spans the gap, so only its right leaf decides: visible.
+    EXPECT_TRUE(treeMayBeVisible(leftWall, both));
+    EXPECT_FALSE(treeMayBeVisible(fullWall, both));
+    EXPECT_TRUE(treeMayBeVisible(leftWall, OccludeeTree{})) << "no boxes: nothing known, so visible";
+}
