@@ -41,7 +41,13 @@ std::size_t childTriangles(const OperatorInput& in) {
 // budget: whole-mesh (a merged solid has no per-building pieces), welded by position. meshoptimizer's edge
 // collapses do not promise a manifold result (thin walls fold into non-manifold edges), so the result is
 // checked and, when it is not closed, QEM runs again with a doubled target, up to the unsimplified mesh.
-NodeMesh fitBudget(NodeMesh mesh, std::size_t budget, const HlodOptions& options) {
+// Closedness must be kept where the input had it ("closed where its input was"). When the children were
+// open (most of Zurich's LoD2 buildings) it is still preferred, unless the unsimplified fallback would be
+// more than 16x the budget: then the first result within the budget is taken. Zurich's voxel level 2 was
+// 5.8 M triangles unsimplified (and its texture projection did not finish in 50 min); its morphology
+// closing, 3.9x the budget, keeps the closed-or-unsimplified rule.
+NodeMesh fitBudget(NodeMesh mesh, std::size_t budget, const HlodOptions& options, bool inputClosed) {
+    const bool requireClosed = inputClosed || mesh.triangleCount() <= 16 * std::max<std::size_t>(budget, 12);
     for (std::size_t target = std::max<std::size_t>(budget, 12); target < mesh.triangleCount(); target *= 2) {
         SimplifyOptions so;
         so.targetTriangles = target;
@@ -49,7 +55,7 @@ NodeMesh fitBudget(NodeMesh mesh, std::size_t budget, const HlodOptions& options
         so.lockBorders = true;
         so.perFeature = false;
         NodeMesh simplified = simplifyMesh(mesh, so).mesh;
-        if (checkMesh(simplified).closedAndOriented()) {
+        if (!requireClosed || checkMesh(simplified).closedAndOriented()) {
             mesh = std::move(simplified);
             break;
         }
@@ -84,10 +90,11 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
             mo.t = t;
             mo.gridStep = t / 2.0;  // E(t) two cells wide: 4x fewer cells and half the roof steps of t/4
             mo.maxCells = 16u << 20;
-            auto closed = fastMorphology(unionOf(in), MorphologyOp::Close, mo);
+            const NodeMesh input = unionOf(in);
+            auto closed = fastMorphology(input, MorphologyOp::Close, mo);
             if (!closed) return closed.error();
             const auto budget = std::size_t(std::floor(options.budgetRatio * double(childTriangles(in))));
-            return fitBudget(std::move(*closed), budget, options);
+            return fitBudget(std::move(*closed), budget, options, checkMesh(input).closedAndOriented());
         };
         return op;
     }
@@ -106,10 +113,11 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
         op.apply = [t, options](const OperatorInput& in) -> Result<NodeMesh> {
             VoxelGeneralizeOptions vo;
             vo.t = t;
-            auto blob = voxelGeneralize(unionOf(in), vo);
+            const NodeMesh input = unionOf(in);
+            auto blob = voxelGeneralize(input, vo);
             if (!blob) return blob.error();
             const auto budget = std::size_t(std::floor(options.budgetRatio * double(childTriangles(in))));
-            return fitBudget(std::move(*blob), budget, options);
+            return fitBudget(std::move(*blob), budget, options, checkMesh(input).closedAndOriented());
         };
         return op;
     }
