@@ -150,11 +150,15 @@ void slideRows(const std::uint8_t* in, std::uint8_t* out, std::size_t width, int
 }
 
 // One pass along `axis`: dilation keeps a cell when any within ±r is set, erosion when all 2r+1 are.
+// The input moves to a per-thread scratch buffer (swap, no copy, no allocation after the first call) and
+// every output cell is written.
 void filterAxis(Grid& grid, int axis, int r, bool dilation) {
     const int need = dilation ? 1 : 2 * r + 1;
     const std::size_t nx = std::size_t(grid.nx), plane = nx * std::size_t(grid.ny);
-    std::vector<std::uint8_t> in = grid.cells;
-    std::vector<std::uint16_t> count;
+    thread_local std::vector<std::uint8_t> in;
+    thread_local std::vector<std::uint16_t> count;
+    in.swap(grid.cells);
+    grid.cells.resize(in.size());
     if (axis == 2) {
         slideRows(in.data(), grid.cells.data(), plane, grid.nz, plane, r, need, count);
         return;
@@ -164,18 +168,26 @@ void filterAxis(Grid& grid, int axis, int r, bool dilation) {
             slideRows(in.data() + std::size_t(k) * plane, grid.cells.data() + std::size_t(k) * plane, nx, grid.ny, nx, r, need, count);
         return;
     }
-    // x: each row is one line; a prefix sum per row.
-    std::vector<int> prefix(nx + 1);
+    // x: a running count along each row, in three branch-free stretches (window clipped on the left,
+    // whole, clipped on the right).
     const int n = grid.nx;
     for (std::size_t row = 0; row < std::size_t(grid.ny) * std::size_t(grid.nz); ++row) {
         const std::uint8_t* line = in.data() + row * nx;
         std::uint8_t* o = grid.cells.data() + row * nx;
-        prefix[0] = 0;
-        for (int i = 0; i < n; ++i) prefix[std::size_t(i) + 1] = prefix[std::size_t(i)] + line[i];
-        if (prefix[nx] == 0) continue;  // an empty line stays empty either way
-        for (int i = 0; i < n; ++i) {
-            const int lo = std::max(0, i - r), hi = std::min(n, i + r + 1);
-            o[i] = std::uint8_t(prefix[std::size_t(hi)] - prefix[std::size_t(lo)] >= need);
+        int c = 0;
+        for (int i = 0; i < std::min(r, n); ++i) c += line[i];
+        int i = 0;
+        for (; i < n && i - r - 1 < 0; ++i) {
+            if (i + r < n) c += line[i + r];
+            o[i] = std::uint8_t(c >= need);
+        }
+        for (; i + r < n; ++i) {
+            c += line[i + r] - line[i - r - 1];
+            o[i] = std::uint8_t(c >= need);
+        }
+        for (; i < n; ++i) {
+            c -= line[i - r - 1];
+            o[i] = std::uint8_t(c >= need);
         }
     }
 }
