@@ -54,9 +54,10 @@ struct Rendered {
     bool settled = false;
 };
 
-// Frames until the selection is complete (every wanted node resident, nothing in flight), then one more.
+// Frames until the selection is complete (every wanted node resident, nothing in flight), then
+// `extraFrames` more (the last one is returned).
 Rendered renderSettled(const std::filesystem::path& tileset, const TilesetViewOptions& options, const Camera& camera,
-                       const RenderSettings& settings = greySky()) {
+                       const RenderSettings& settings = greySky(), int extraFrames = 1) {
     Rendered r;
     auto fb = gl::Framebuffer::create(kW, kH);
     auto renderer = Renderer::create();
@@ -74,7 +75,7 @@ Rendered renderSettled(const std::filesystem::path& tileset, const TilesetViewOp
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    r.stats = (*view)->frame(fb->id(), {kW, kH}, camera, settings);
+    for (int i = 0; i < extraFrames; ++i) r.stats = (*view)->frame(fb->id(), {kW, kH}, camera, settings);
     r.image = fb->readPixels();
     r.failures = (*view)->streamer().failures();
     return r;
@@ -274,7 +275,9 @@ TEST(TilesetRender, OcclusionCullingHidesTilesBehindAWallAndKeepsTheImage) {
     TilesetViewOptions on, off;
     on.lod.pixelThreshold = off.lod.pixelThreshold = 60.0;
     off.occlusionCulling = false;
-    const Rendered culled = renderSettled(dir, on, c), plain = renderSettled(dir, off, c);
+    // 20 frames after settling: a frame that hid under a tenth of the triangles (while coarse tiles were
+    // all there was) rests culling for 15 frames; the probe after that finds the wall and culls again.
+    const Rendered culled = renderSettled(dir, on, c, greySky(), 20), plain = renderSettled(dir, off, c);
     ASSERT_TRUE(culled.settled && plain.settled);
     ASSERT_FALSE(culled.image.empty());
     const ImageComparison cmp = compareImages(culled.image, plain.image, ImageTolerance{8, 0.0005, 0.2, 256});

@@ -122,6 +122,16 @@ void TilesetView::drawSelection(TilesetFrameStats& st) {
         return;
     }
     if (visibleFrame_.size() != lod_.nodes.size()) visibleFrame_.assign(lod_.nodes.size(), 0);
+    if (occlusionRestFrames_ > 0) {
+        // A view where culling did not pay: one pass, no read-back, everything marked visible so the next
+        // probe frame draws it all in pass a and only measures.
+        --occlusionRestFrames_;
+        for (const auto& [nearest, n] : drawOrder_) {
+            drawNode(n);
+            visibleFrame_[n] = frameNumber_;
+        }
+        return;
+    }
     // Pass a: what was seen last frame (on the first frame, frameNumber_ - 1 == 0 marks everything).
     for (const auto& [nearest, n] : drawOrder_)
         if (visibleFrame_[n] + 1 == frameNumber_) drawNode(n);
@@ -140,20 +150,28 @@ void TilesetView::drawSelection(TilesetFrameStats& st) {
     st.occlusionMs = msSince(start);
     // Pass b: the rest, unless hidden; marks for next frame from the same depth (a pass-a node that kept
     // pixels is seen through its own depth; one covered by nearer pass-a nodes is not).
+    std::uint64_t allTriangles = 0, hiddenTriangles = 0;  // hidden: culled now or left out next frame
     for (const auto& [nearest, n] : drawOrder_) {
         const bool drawnInPassA = visibleFrame_[n] + 1 == frameNumber_;
         const auto testStart = Clock::now();
         const bool visible = nodeMayBeVisible(n);
         st.occlusionTestMs += msSince(testStart);
+        const GpuModel* model = store_->gpu.model(n);
+        const std::uint64_t triangles = model ? model->triangleCount() : 0;
+        allTriangles += triangles;
         if (visible) visibleFrame_[n] = frameNumber_;
+        else hiddenTriangles += triangles;
         if (drawnInPassA) continue;
         if (visible) {
             drawNode(n);
         } else {
             ++st.occludedNodes;
-            if (const GpuModel* model = store_->gpu.model(n)) st.occludedTriangles += model->triangleCount();
+            st.occludedTriangles += triangles;
         }
     }
+    // The read-back is a sync point (the raster threads finish pass a while the render thread waits), so
+    // a view that hides under a tenth of its triangles rests for a while and is then probed again.
+    if (hiddenTriangles * 10 < allTriangles) occlusionRestFrames_ = kOcclusionRestFrames;
 }
 
 const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent, const Camera& camera,

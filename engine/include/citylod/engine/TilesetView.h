@@ -15,6 +15,8 @@
 //           from the same test.
 //      A node is only left out when this frame's own depth hides it, so culling never opens a hole, and
 //      last frame's answer only decides the order. Multisampled framebuffers are not read: no culling.
+//      The read-back is a sync point, so when a frame's test hides under a tenth of the draw set's
+//      triangles the next 15 frames are drawn in one pass without it, then the view is probed again.
 // The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
 // the same cut for the same camera and residency. All calls are for the GL thread; the view must be
 // destroyed there too (it frees GPU resources), and before the Renderer it was opened with.
@@ -130,6 +132,8 @@ private:
     std::vector<float> depthScratch_;
     std::vector<std::uint32_t> visibleFrame_;  // per node: the last frame in which it had visible pixels
     std::uint32_t frameNumber_ = 0;
+    static constexpr int kOcclusionRestFrames = 15;  // one-pass frames after a probe that hid < 10 %
+    int occlusionRestFrames_ = 0;
     bool capErrorLogged_ = false;
 };
 
