@@ -70,6 +70,7 @@ add_library(citylod_engine
   src/lod/LodTree.cpp
   src/lod/LodSelector.cpp
   src/lod/OcclusionBuffer.cpp
+  src/lod/OccludeeTree.cpp
   src/render/CameraPath.cpp
   src/render/TileRenderer.cpp
   src/stream/TileStreamer.cpp

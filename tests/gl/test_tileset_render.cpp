@@ -287,7 +287,41 @@ TEST(TilesetRender, OcclusionCullingHidesTilesBehindAWallAndKeepsTheImage) {
     EXPECT_LT(culled.stats.render.triangles, plain.stats.render.triangles);
     EXPECT_EQ(culled.stats.drawnNodes, plain.stats.drawnNodes) << "culling must not change the selection";
 
+    // Every triangle of the selection is either drawn once or counted as hidden (a leaf drawn in both
+    // passes, or one dropped without being counted, would break this).
+    EXPECT_EQ(culled.stats.render.triangles + culled.stats.occludedTriangles, plain.stats.render.triangles);
+
     // From above (the level test's camera) nothing is hidden: every drawn node keeps pixels.
     const Rendered high = renderSettled(dir, on, blockCamera());
     EXPECT_EQ(high.stats.occludedNodes, 0u);
+}
+
+TEST(TilesetRender, OcclusionCullingDrawsOnlyTheSeenPartsOfATile) {
+    // One tile drawn (a threshold so large that the root is never refined), seen from the street in front
+    // of its nearest building: that building keeps pixels, so the tile is not hidden, but the buildings
+    // behind it are, and only the occludee-tree leaves (OccludeeTree.h) that can be seen are drawn.
+    CITYLOD_REQUIRE_GL();
+    const auto dir = std::filesystem::path(testOutputDir()) / "tileset-occlusion-parts";
+    std::filesystem::remove_all(dir);
+    auto ts = writeTestTileset(dir);
+    ASSERT_TRUE(ts.ok()) << ts.error().message;
+    const Box3& front = ts->leafWorldBoxes.at(1);
+    Camera c;
+    c.eye = {front.center().x, front.min.y - 3.0, front.min.z + 4.0};
+    c.target = {front.center().x, front.min.y + 200.0, front.min.z + 4.0};
+    c.nearPlane = 0.5;
+    c.farPlane = 1000.0;
+    TilesetViewOptions on, off;
+    on.lod.pixelThreshold = off.lod.pixelThreshold = 1e9;
+    off.occlusionCulling = false;
+    const Rendered culled = renderSettled(dir, on, c, greySky(), 20), plain = renderSettled(dir, off, c);
+    ASSERT_TRUE(culled.settled && plain.settled);
+    ASSERT_EQ(plain.stats.drawnNodes, 1u);
+    ASSERT_EQ(culled.stats.drawnNodes, 1u);
+    EXPECT_EQ(culled.stats.occludedNodes, 0u) << "the front building is seen";
+    EXPECT_LT(culled.stats.render.triangles, plain.stats.render.triangles);
+    EXPECT_GT(culled.stats.occludedTriangles, 0u);
+    EXPECT_EQ(culled.stats.render.triangles + culled.stats.occludedTriangles, plain.stats.render.triangles);
+    const ImageComparison cmp = compareImages(culled.image, plain.image, ImageTolerance{8, 0.0005, 0.2, 256});
+    EXPECT_TRUE(cmp.passed) << cmp.summary();
 }

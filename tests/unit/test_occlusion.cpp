@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 using namespace citylod;
@@ -150,4 +151,96 @@ TEST(OcclusionBuffer, ATileIsHiddenOnlyWhenAllItsLeavesAre) {
     EXPECT_TRUE(treeMayBeVisible(leftWall, both));
     EXPECT_FALSE(treeMayBeVisible(fullWall, both));
     EXPECT_TRUE(treeMayBeVisible(leftWall, OccludeeTree{})) << "no boxes: nothing known, so visible";
+}
+
+TEST(OcclusionBuffer, ABoxOutsideTheViewportIsHidden) {
+    // Nothing drawn at all (far plane everywhere), so only the viewport can hide: a cube 40 m ahead at
+    // x = -100 m projects to x = (-100/40 + 1)/2 * 64 = -48 px (and -50.4..-45.7 over its size): no pixel.
+    // The same cube at x = -41 m reaches 0.4 px (its far corner, 41 m away), inside column 0: visible.
+    OcclusionBuffer empty;
+    empty.build(std::vector<float>(kSize * kSize, 1.0f), kSize, kSize, clipFromWorld());
+    EXPECT_FALSE(empty.mayBeVisible(box({-100, 0, -40}, {1, 1, 1})));
+    EXPECT_TRUE(empty.mayBeVisible(box({-41, 0, -40}, {1, 1, 1})));
+    EXPECT_TRUE(empty.mayBeVisible(box({0, 0, -40}, {1, 1, 1})));
+}
+
+TEST(OccludeeTree, SortedIndicesMakeEveryNodeOneRunAndKeepEachTriangle) {
+    // Four 2 m triangles at the corners of a 100 m square, in an order that is not the tree's: the 8 x 8
+    // grid puts each in its own corner column, so the tree has four leaves under two levels of inner
+    // nodes. After sorting, each leaf's run in the index buffer holds exactly its own triangle (checked by
+    // the corner position), the root's run is the whole buffer, and the multiset of triangles, with their
+    // winding (index order within the triangle), is unchanged.
+    MeshPrimitive p;
+    for (glm::vec3 at : {glm::vec3(100, 100, 0), glm::vec3(0, 0, 0), glm::vec3(100, 0, 0), glm::vec3(0, 100, 0)})
+        addTriangle(p, at, 3);
+    std::vector<std::uint32_t> indices = p.indices;
+    Box3 bounds;
+    for (const glm::vec3& v : p.positions) bounds.extend(glm::dvec3(v));
+    const OccludeeMesh mesh{glm::dvec3(0.0), p.positions, &indices};
+    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds);
+    ASSERT_TRUE(tree.hasRuns());
+    ASSERT_EQ(tree.leafOrder.size(), 4u);
+    EXPECT_EQ(tree.primitives, 1u);
+    EXPECT_EQ(tree.nodeRuns(0)[0].first, 0u);
+    EXPECT_EQ(tree.nodeRuns(0)[0].count, 12u);
+    EXPECT_EQ(tree.nodeTriangles(0), 4u);
+    for (std::uint32_t leaf : tree.leafOrder) {
+        const IndexRun r = tree.nodeRuns(leaf)[0];
+        ASSERT_EQ(r.count, 3u) << "leaf " << leaf;
+        const glm::vec3 corner = p.positions[indices[r.first]];
+        const Box3& b = tree.boxes[leaf];
+        EXPECT_NEAR(b.min.x, corner.x, 1e-6);
+        EXPECT_NEAR(b.min.y, corner.y, 1e-6);
+    }
+    // Each triangle's indices stay together and in order: the triangles {4k, 4k+1, 4k+2}... are
+    // {3k, 3k+1, 3k+2} of the input, so every sorted triangle starts at a multiple of 3 and counts up.
+    std::vector<std::uint32_t> starts;
+    for (std::size_t t = 0; t < indices.size(); t += 3) {
+        EXPECT_EQ(indices[t] % 3, 0u);
+        EXPECT_EQ(indices[t + 1], indices[t] + 1);
+        EXPECT_EQ(indices[t + 2], indices[t] + 2);
+        starts.push_back(indices[t]);
+    }
+    std::sort(starts.begin(), starts.end());
+    EXPECT_EQ(starts, (std::vector<std::uint32_t>{0, 3, 6, 9}));
+    // Leaves in depth-first order give runs that touch: all four merge into the root's one run.
+    std::vector<IndexRun> runs;
+    appendLeafRuns(tree, tree.leafOrder, 0, runs);
+    ASSERT_EQ(runs.size(), 1u);
+    EXPECT_EQ(runs[0].first, 0u);
+    EXPECT_EQ(runs[0].count, 12u);
+    // Two leaves that are not neighbours in that order stay two runs.
+    runs.clear();
+    const std::uint32_t firstAndLast[] = {tree.leafOrder[0], tree.leafOrder[3]};
+    appendLeafRuns(tree, firstAndLast, 0, runs);
+    EXPECT_EQ(runs.size(), 2u);
+}
+
+TEST(OccludeeTree, VisibleLeavesAreThoseNotBehindTheWall) {
+    // The camera of the tests above: a wall at 10 m over the left half of the image. A tile with one
+    // triangle behind the wall (x = -11..-9 m, 40 m away) and one in the open (x = 9..11 m): only the
+    // open one's leaf is visible, so only its three indices would be drawn. With the whole wall both are
+    // hidden; before any read-back (nothing known) both leaves are returned.
+    MeshPrimitive p;
+    addTriangle(p, {-11, -1, -40}, 0);
+    addTriangle(p, {9, -1, -40}, 0);
+    std::vector<std::uint32_t> indices = p.indices;
+    Box3 bounds;
+    for (const glm::vec3& v : p.positions) bounds.extend(glm::dvec3(v));
+    const OccludeeMesh mesh{glm::dvec3(0.0), p.positions, &indices};
+    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds);
+    OcclusionBuffer leftWall, fullWall, unbuilt;
+    leftWall.build(depthImage(0, 0, 32, kSize, 10.0), kSize, kSize, clipFromWorld());
+    fullWall.build(depthImage(0, 0, kSize, kSize, 10.0), kSize, kSize, clipFromWorld());
+    std::vector<std::uint32_t> leaves;
+    visibleLeaves(leftWall, tree, leaves);
+    ASSERT_EQ(leaves.size(), 1u);
+    const IndexRun r = tree.nodeRuns(leaves[0])[0];
+    ASSERT_EQ(r.count, 3u);
+    EXPECT_GT(p.positions[indices[r.first]].x, 0.0f) << "the open triangle";
+    leaves.clear();
+    visibleLeaves(fullWall, tree, leaves);
+    EXPECT_TRUE(leaves.empty());
+    visibleLeaves(unbuilt, tree, leaves);
+    EXPECT_EQ(leaves.size(), 2u);
 }

@@ -261,7 +261,10 @@ Result<void> runTileset(const RenderOptions& o) {
             ++framesDrawn;
             Camera cam = cameraPath->sample(t, base);
             fitDepthRange(cam, bounds);
-            if (o.settleEach) settle(v, p, cam, settings, o.settleTimeout);
+            if (o.settleEach) {
+                settle(v, p, cam, settings, o.settleTimeout);
+                glFinish();  // the settling frames' raster is queued: the timed frame must not wait for it
+            }
             const auto t0 = Clock::now();
             v.frame(p.drawFramebuffer(), p.framebufferSize(), cam, settings);
             p.present();

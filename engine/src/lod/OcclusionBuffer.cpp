@@ -52,7 +52,8 @@ bool OcclusionBuffer::rectHidden(double x0, double y0, double x1, double y1, dou
     // rounding on each side: i from floor(x0 - 0.5) to ceil(x1 - 0.5).
     const int i0 = std::max(0, int(std::floor(x0 - 0.5))), i1 = std::min(width_ - 1, int(std::ceil(x1 - 0.5)));
     const int j0 = std::max(0, int(std::floor(y0 - 0.5))), j1 = std::min(height_ - 1, int(std::ceil(y1 - 0.5)));
-    if (i0 > i1 || j0 > j1) return false;  // off screen: the frustum test's business, not ours
+    // Off screen (in front of the near plane, as the caller checked): no pixel of it can be seen.
+    if (i0 > i1 || j0 > j1) return true;
     std::size_t level = 0;
     // The finest level at which the rectangle spans at most kMaxCells cells. Not "at most 4 x 4": far
     // boxes near the horizon are wide and a few pixels tall, and square cells tall enough for their width
@@ -100,87 +101,6 @@ bool OcclusionBuffer::mayBeVisible(const glm::dvec3& center, double radius) cons
     cube.center = center;
     cube.halfAxes = glm::dmat3(radius);
     return mayBeVisible(cube);
-}
-
-std::vector<Box3> OccludeeTree::leaves() const {
-    std::vector<Box3> out;
-    for (std::size_t i = 0; i < boxes.size(); ++i)
-        if (childCount[i] == 0) out.push_back(boxes[i]);
-    return out;
-}
-
-OccludeeTree occludeeTree(const Scene& scene, int maxGrid, double minCell) {
-    OccludeeTree tree;
-    const Box3& all = scene.bounds;
-    if (all.empty() || scene.triangleCount() == 0) return tree;
-    const glm::dvec3 size = all.size();
-    int n = 1;
-    while (n < maxGrid && std::max(size.x, size.y) / (2 * n) >= minCell) n *= 2;
-    const double cx = std::max(size.x / n, 1e-6), cy = std::max(size.y / n, 1e-6);
-    // levels[k]: (n >> k)^2 column boxes; level 0 from the triangles, each next one by union.
-    std::vector<std::vector<Box3>> levels(1, std::vector<Box3>(std::size_t(n) * std::size_t(n)));
-    for (const MeshPrimitive& p : scene.primitives)
-        for (std::size_t t = 0; t + 2 < p.indices.size(); t += 3) {
-            Box3 tb;
-            for (int k = 0; k < 3; ++k) {
-                const std::uint32_t i = p.indices[t + std::size_t(k)];
-                if (i < p.positions.size()) tb.extend(p.origin + glm::dvec3(p.positions[i]));
-            }
-            if (tb.empty()) continue;
-            const glm::dvec3 c = tb.center();
-            const int ix = std::clamp(int((c.x - all.min.x) / cx), 0, n - 1), iy = std::clamp(int((c.y - all.min.y) / cy), 0, n - 1);
-            levels[0][std::size_t(iy) * std::size_t(n) + std::size_t(ix)].extend(tb);
-        }
-    for (int m = n / 2; m >= 1; m /= 2) {
-        const std::vector<Box3>& fine = levels.back();
-        std::vector<Box3> coarse(std::size_t(m) * std::size_t(m));
-        for (int y = 0; y < m; ++y)
-            for (int x = 0; x < m; ++x)
-                for (int k = 0; k < 4; ++k)
-                    coarse[std::size_t(y) * std::size_t(m) + std::size_t(x)].extend(
-                        fine[std::size_t(2 * y + (k >> 1)) * std::size_t(2 * m) + std::size_t(2 * x + (k & 1))]);
-        levels.push_back(std::move(coarse));
-    }
-    // Breadth first from the top, so the children of each node are contiguous.
-    struct Cell { int level, x, y; };
-    std::vector<Cell> cells{{int(levels.size()) - 1, 0, 0}};
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-        const Cell c = cells[i];
-        const int m = n >> c.level;
-        tree.boxes.push_back(levels[std::size_t(c.level)][std::size_t(c.y) * std::size_t(m) + std::size_t(c.x)]);
-        tree.firstChild.push_back(std::uint32_t(cells.size()));
-        std::uint8_t children = 0;
-        if (c.level > 0)
-            for (int k = 0; k < 4; ++k) {
-                const Cell child{c.level - 1, 2 * c.x + (k & 1), 2 * c.y + (k >> 1)};
-                if (levels[std::size_t(child.level)][std::size_t(child.y) * std::size_t(2 * m) + std::size_t(child.x)].empty()) continue;
-                cells.push_back(child);
-                ++children;
-            }
-        tree.childCount.push_back(children);
-    }
-    return tree;
-}
-
-bool treeMayBeVisible(const OcclusionBuffer& buffer, const OccludeeTree& tree) {
-    if (tree.empty()) return true;
-    std::uint32_t stack[256];  // depth-first; at most 3 pending siblings per level of a 32 x 32 tree
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const std::uint32_t i = stack[--top];
-        const Box3& b = tree.boxes[i];
-        OrientedBox o;
-        o.center = b.center();
-        // Positions are floats relative to a double origin: a centimetre covers their rounding.
-        const glm::dvec3 half = 0.5 * b.size() + glm::dvec3(0.01);
-        o.halfAxes = glm::dmat3(glm::dvec3(half.x, 0, 0), glm::dvec3(0, half.y, 0), glm::dvec3(0, 0, half.z));
-        if (!buffer.mayBeVisible(o)) continue;
-        if (tree.childCount[i] == 0) return true;
-        if (top + tree.childCount[i] > 256) return true;  // cannot happen (depth <= 6); never guess "hidden"
-        for (std::uint32_t k = 0; k < tree.childCount[i]; ++k) stack[top++] = tree.firstChild[i] + k;
-    }
-    return false;
 }
 
 } // namespace citylod

@@ -100,9 +100,11 @@ PreparedModel Renderer::prepare(const Scene& scene) {
     const CapabilityReport closed = closedFeatureVertices(scene);
     m.closedFeatures = closed.closedFeatures;
     m.openFeatures = closed.openFeatures;
+    std::vector<const MeshPrimitive*> sources;  // per prepared primitive
     for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
         const MeshPrimitive& p = scene.primitives[pi];
         if (p.indices.empty() || p.positions.empty()) continue;
+        sources.push_back(&p);
         PreparedPrimitive g;
         g.interleaved.resize(p.positions.size() * 10);
         float* out = g.interleaved.data();
@@ -134,7 +136,11 @@ PreparedModel Renderer::prepare(const Scene& scene) {
         m.primitives.push_back(std::move(g));
     }
     m.bounds = scene.bounds;
-    m.occludees = occludeeTree(scene);
+    // The occludee tree, with each index buffer sorted by its leaves so a tile can be drawn in parts.
+    std::vector<OccludeeMesh> meshes;
+    for (std::size_t i = 0; i < m.primitives.size(); ++i)
+        meshes.push_back({sources[i]->origin, sources[i]->positions, &m.primitives[i].indices});
+    m.occludees = occludeeTreeSortingIndices(meshes, scene.bounds);
     return prepared;
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 namespace citylod {
@@ -51,6 +52,8 @@ struct Renderer::Impl {
     std::optional<SectionCaps> caps;
     SectionFrame sectionFrame;
     float maxAnisotropy = 1.0f;  // gl::defaultMaxAnisotropy() of the context the renderer was created on
+    std::vector<GLsizei> runCounts;         // drawRuns scratch
+    std::vector<const void*> runOffsets;
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -215,11 +218,17 @@ Extent Renderer::frameExtent() const { return impl_->sectionFrame.extent; }
 
 void Renderer::draw(const GpuModel& model) { draw(model, DrawOptions{}); }
 
-void Renderer::draw(const GpuModel& model, const DrawOptions& options) {
+void Renderer::draw(const GpuModel& model, const DrawOptions& options) { drawRuns(model, {}, options); }
+
+void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<IndexRun>> runsPerPrimitive,
+                        const DrawOptions& options) {
     Impl& s = *impl_;
     const auto& m = model.impl();
+    const bool whole = runsPerPrimitive.empty();
     s.mesh.set("uTint", options.tint);
-    for (const GpuPrimitive& p : m.primitives) {
+    for (std::size_t pi = 0; pi < m.primitives.size(); ++pi) {
+        const GpuPrimitive& p = m.primitives[pi];
+        if (!whole && (pi >= runsPerPrimitive.size() || runsPerPrimitive[pi].empty())) continue;
         // Camera-relative: the translation origin - eye is formed in double, then rounded once.
         const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
         s.mesh.set("uModelView", glm::mat4(modelView));
@@ -230,8 +239,21 @@ void Renderer::draw(const GpuModel& model, const DrawOptions& options) {
         if (s.settings.cullBackFaces && !p.doubleSided) glEnable(GL_CULL_FACE);
         else glDisable(GL_CULL_FACE);
         p.vao.bind();
-        glDrawElements(GL_TRIANGLES, p.indexCount, GL_UNSIGNED_INT, nullptr);
-        s.stats.triangles += std::size_t(p.indexCount) / 3;
+        if (whole) {
+            glDrawElements(GL_TRIANGLES, p.indexCount, GL_UNSIGNED_INT, nullptr);
+            s.stats.triangles += std::size_t(p.indexCount) / 3;
+        } else {
+            s.runCounts.clear();
+            s.runOffsets.clear();
+            for (const IndexRun& r : runsPerPrimitive[pi]) {
+                if (r.count == 0 || std::size_t(r.first) + r.count > std::size_t(p.indexCount)) continue;
+                s.runCounts.push_back(GLsizei(r.count));
+                s.runOffsets.push_back(reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(std::uint32_t)));
+                s.stats.triangles += r.count / 3;
+            }
+            if (s.runCounts.empty()) continue;
+            glMultiDrawElements(GL_TRIANGLES, s.runCounts.data(), GL_UNSIGNED_INT, s.runOffsets.data(), GLsizei(s.runCounts.size()));
+        }
         ++s.stats.draws;
     }
 }

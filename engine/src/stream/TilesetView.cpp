@@ -112,6 +112,45 @@ bool TilesetView::nodeMayBeVisible(std::uint32_t n) const {
     return !model || treeMayBeVisible(occlusion_, model->occludees());
 }
 
+bool TilesetView::leafSeenLastFrame(std::uint32_t n, std::uint32_t leaf) const {
+    if (allLeavesFrame_[n] + 1 == frameNumber_) return true;
+    const std::vector<std::uint32_t>& f = leafFrame_[n];
+    return leaf < f.size() && f[leaf] + 1 == frameNumber_;
+}
+
+std::uint64_t TilesetView::drawLeaves(std::uint32_t n, std::span<const std::uint32_t> leaves) {
+    const GpuModel* model = store_->gpu.model(n);
+    if (!model || leaves.empty()) return 0;
+    const OccludeeTree& tree = model->occludees();
+    runScratch_.resize(tree.primitives);
+    std::uint64_t indices = 0;
+    for (std::uint32_t p = 0; p < tree.primitives; ++p) {
+        runScratch_[p].clear();
+        appendLeafRuns(tree, leaves, p, runScratch_[p]);
+        for (const IndexRun& r : runScratch_[p]) indices += r.count;
+    }
+    DrawOptions d;
+    if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(lod_.nodes[n].level), options_.levelTintStrength);
+    renderer_->drawRuns(*model, runScratch_, d);
+    return indices / 3;
+}
+
+std::uint64_t TilesetView::drawSeenLastFrame(std::uint32_t n, bool seen) {
+    const GpuModel* model = store_->gpu.model(n);
+    if (!model) return 0;
+    const OccludeeTree& tree = model->occludees();
+    const bool whole = !tree.hasRuns() || allLeavesFrame_[n] + 1 == frameNumber_;
+    if (whole) {
+        if (!seen) return 0;
+        drawNode(n);
+        return model->triangleCount();
+    }
+    leafScratch_.clear();
+    for (std::uint32_t leaf : tree.leafOrder)
+        if (leafSeenLastFrame(n, leaf) == seen) leafScratch_.push_back(leaf);
+    return drawLeaves(n, leafScratch_);
+}
+
 void TilesetView::drawSelection(TilesetFrameStats& st) {
     ++frameNumber_;
     for (const auto& [nearest, n] : drawOrder_)  // the selection per level (occlusion counted apart)
@@ -121,26 +160,33 @@ void TilesetView::drawSelection(TilesetFrameStats& st) {
         for (const auto& [nearest, n] : drawOrder_) drawNode(n);
         return;
     }
-    if (visibleFrame_.size() != lod_.nodes.size()) visibleFrame_.assign(lod_.nodes.size(), 0);
+    if (visibleFrame_.size() != lod_.nodes.size()) {
+        visibleFrame_.assign(lod_.nodes.size(), 0);
+        allLeavesFrame_.assign(lod_.nodes.size(), 0);
+        leafFrame_.assign(lod_.nodes.size(), {});
+    }
+    const auto markAllVisible = [&](std::uint32_t n) { visibleFrame_[n] = allLeavesFrame_[n] = frameNumber_; };
     if (occlusionRestFrames_ > 0) {
         // A view where culling did not pay: one pass, no read-back, everything marked visible so the next
         // probe frame draws it all in pass a and only measures.
         --occlusionRestFrames_;
         for (const auto& [nearest, n] : drawOrder_) {
             drawNode(n);
-            visibleFrame_[n] = frameNumber_;
+            markAllVisible(n);
         }
         return;
     }
-    // Pass a: what was seen last frame (on the first frame, frameNumber_ - 1 == 0 marks everything).
+    // Pass a: what was seen last frame, leaf by leaf where the tile has draw runs (on the first frame,
+    // frameNumber_ - 1 == 0 marks everything).
     for (const auto& [nearest, n] : drawOrder_)
-        if (visibleFrame_[n] + 1 == frameNumber_) drawNode(n);
+        if (visibleFrame_[n] + 1 == frameNumber_) drawSeenLastFrame(n, true);
     const auto start = Clock::now();
     if (!renderer_->readDepth(depthScratch_)) {
-        // No depth to test against: draw the rest and keep everything marked visible.
+        // No depth to test against: draw the rest and mark everything visible.
         for (const auto& [nearest, n] : drawOrder_) {
-            if (visibleFrame_[n] + 1 != frameNumber_) drawNode(n);
-            visibleFrame_[n] = frameNumber_;
+            if (visibleFrame_[n] + 1 == frameNumber_) drawSeenLastFrame(n, false);
+            else drawNode(n);
+            markAllVisible(n);
         }
         st.occlusionMs = msSince(start);
         return;
@@ -148,26 +194,54 @@ void TilesetView::drawSelection(TilesetFrameStats& st) {
     const Extent extent = renderer_->frameExtent();
     occlusion_.build(depthScratch_, extent.width, extent.height, renderer_->clipFromWorld());
     st.occlusionMs = msSince(start);
-    // Pass b: the rest, unless hidden; marks for next frame from the same depth (a pass-a node that kept
-    // pixels is seen through its own depth; one covered by nearer pass-a nodes is not).
+    // Pass b: every leaf of every node is tested against this frame's depth; what may be visible and was
+    // not drawn in pass a is drawn now. The marks for next frame come from the same test (a pass-a leaf
+    // that kept pixels is seen through its own depth; one covered by nearer geometry is not).
     std::uint64_t allTriangles = 0, hiddenTriangles = 0;  // hidden: culled now or left out next frame
     for (const auto& [nearest, n] : drawOrder_) {
         const bool drawnInPassA = visibleFrame_[n] + 1 == frameNumber_;
-        const auto testStart = Clock::now();
-        const bool visible = nodeMayBeVisible(n);
-        st.occlusionTestMs += msSince(testStart);
         const GpuModel* model = store_->gpu.model(n);
         const std::uint64_t triangles = model ? model->triangleCount() : 0;
         allTriangles += triangles;
-        if (visible) visibleFrame_[n] = frameNumber_;
-        else hiddenTriangles += triangles;
-        if (drawnInPassA) continue;
-        if (visible) {
-            drawNode(n);
-        } else {
-            ++st.occludedNodes;
-            st.occludedTriangles += triangles;
+        if (!model || !model->occludees().hasRuns()) {  // whole tiles only
+            const auto testStart = Clock::now();
+            const bool visible = nodeMayBeVisible(n);
+            st.occlusionTestMs += msSince(testStart);
+            if (visible) markAllVisible(n);
+            else hiddenTriangles += triangles;
+            if (drawnInPassA) continue;
+            if (visible) drawNode(n);
+            else {
+                ++st.occludedNodes;
+                st.occludedTriangles += triangles;
+            }
+            continue;
         }
+        const OccludeeTree& tree = model->occludees();
+        const auto testStart = Clock::now();
+        const LodNode& node = lod_.nodes[n];
+        leafScratch_.clear();
+        if (node.hasBox ? occlusion_.mayBeVisible(node.box) : occlusion_.mayBeVisible(node.center, node.radius))
+            visibleLeaves(occlusion_, tree, leafScratch_);
+        st.occlusionTestMs += msSince(testStart);
+        // Triangles drawn in pass a, and the visible leaves pass a did not draw.
+        std::uint64_t drawnA = 0, visible = 0;
+        if (drawnInPassA)
+            for (std::uint32_t leaf : tree.leafOrder)
+                if (leafSeenLastFrame(n, leaf)) drawnA += tree.nodeTriangles(leaf);
+        newLeaves_.clear();
+        for (std::uint32_t leaf : leafScratch_) {
+            visible += tree.nodeTriangles(leaf);
+            if (!(drawnInPassA && leafSeenLastFrame(n, leaf))) newLeaves_.push_back(leaf);
+        }
+        std::vector<std::uint32_t>& marks = leafFrame_[n];
+        if (marks.size() != tree.boxes.size()) marks.assign(tree.boxes.size(), 0);
+        for (std::uint32_t leaf : leafScratch_) marks[leaf] = frameNumber_;
+        if (!leafScratch_.empty()) visibleFrame_[n] = frameNumber_;
+        hiddenTriangles += triangles > visible ? triangles - visible : 0;
+        const std::uint64_t drawnB = drawLeaves(n, newLeaves_);
+        if (drawnA + drawnB == 0) ++st.occludedNodes;
+        st.occludedTriangles += triangles > drawnA + drawnB ? triangles - drawnA - drawnB : 0;
     }
     // The read-back is a sync point (the raster threads finish pass a while the render thread waits), so
     // a view that hides under a tenth of its triangles rests for a while and is then probed again.

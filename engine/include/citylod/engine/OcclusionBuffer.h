@@ -14,11 +14,12 @@
 //  - mayBeVisible(): false only when every pixel the box can cover already holds something nearer than the
 //    box's nearest point. So a box that is reported hidden really is hidden behind what the depth image
 //    shows (no false "hidden"); a visible answer may be wrong (the test works on blocks of pixels and on
-//    the box's screen rectangle, not its outline). Boxes crossing the near plane, and any test before
-//    build(), are visible.
+//    the box's screen rectangle, not its outline). A box wholly outside the viewport is hidden (it covers
+//    no pixel). Boxes crossing the near plane, and any test before build(), are visible.
 //  - Cost: build is O(width*height); a test reads at most 64 pyramid cells (one level chosen per box).
 
 #include "citylod/core/Scene.h"
+#include "citylod/engine/OccludeeTree.h"
 #include "citylod/core/Tileset.h"
 
 #include <glm/glm.hpp>
@@ -53,25 +54,5 @@ private:
     int width_ = 0, height_ = 0;
     glm::dmat4 clipFromWorld_{1.0};
 };
-
-// Occludee tree of a tile's content: world-frame axis-aligned boxes in a quadtree that together contain
-// every triangle, for testing a tile against an OcclusionBuffer far more tightly than its one bounding
-// volume (a far tile's volume is mostly air above low buildings, through which what stands behind shows).
-// The content's xy bounds are cut into n x n columns, n a power of two up to maxGrid, columns no narrower
-// than minCell metres along the longer side; each triangle goes to the column of its centroid, and a
-// column's box holds its triangles, so the union of the leaf boxes contains the content exactly (a
-// tile of a city block gets about one box per building or small group). Inner nodes hold the union of
-// their children, so a hidden inner box hides its whole subtree and a test of a hidden tile stays short.
-struct OccludeeTree {
-    std::vector<Box3> boxes;                // node 0 is the root (all content); children after parents
-    std::vector<std::uint32_t> firstChild;  // children of node i: [firstChild[i], firstChild[i] + childCount[i])
-    std::vector<std::uint8_t> childCount;   // 0 for a leaf column
-    bool empty() const { return boxes.empty(); }
-    std::vector<Box3> leaves() const;
-};
-OccludeeTree occludeeTree(const Scene& scene, int maxGrid = 32, double minCell = 8.0);
-// False when every leaf box is hidden, found top-down (a hidden box ends its subtree); true for an
-// empty tree (nothing known).
-bool treeMayBeVisible(const OcclusionBuffer& buffer, const OccludeeTree& tree);
 
 } // namespace citylod

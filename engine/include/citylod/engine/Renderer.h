@@ -7,6 +7,7 @@
 
 #include "citylod/core/Result.h"
 #include "citylod/core/Scene.h"
+#include "citylod/engine/OccludeeTree.h"
 #include "citylod/engine/Camera.h"
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Section.h"
@@ -17,7 +18,6 @@
 
 namespace citylod {
 
-struct OccludeeTree;  // OcclusionBuffer.h
 
 struct RenderSettings {
     glm::vec3 sunDirection = glm::normalize(glm::vec3(0.35f, -0.55f, 0.76f));  // towards the sun, world frame
@@ -108,6 +108,11 @@ public:
     void beginFrame(unsigned framebuffer, Extent extent, const Camera& camera, const RenderSettings& settings);
     void draw(const GpuModel& model);
     void draw(const GpuModel& model, const DrawOptions& options);
+    // Draws parts of a model: runsPerPrimitive[p] are index runs of its primitive p (from the model's
+    // occludee tree, OccludeeTree.h), one glMultiDrawElements per primitive that has runs. Counts the
+    // triangles drawn and one draw per primitive drawn.
+    void drawRuns(const GpuModel& model, std::span<const std::vector<IndexRun>> runsPerPrimitive,
+                  const DrawOptions& options);
     // Line segments between consecutive pairs of world points (double; made eye-relative before they
     // become float), depth-tested, one colour (linear). For bounding-volume debug views. Call between
     // beginFrame and endFrame; the vertex buffer is reused across frames (it only grows).

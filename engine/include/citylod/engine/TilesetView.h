@@ -8,13 +8,16 @@
 //   4. Renderer                  - one GpuModel per drawn node, camera-relative, plus debug views
 //      With occlusion culling (TilesetViewOptions::occlusionCulling, on by default) the draw set goes out
 //      in two passes, front to back within each (two-pass occlusion culling, as GPU-driven renderers do):
-//        a. nodes that had visible pixels last frame are drawn;
+//        a. what had visible pixels last frame is drawn: per tile, the leaves of its occludee tree
+//           (OccludeeTree.h: column boxes whose triangles are one index run each) seen last frame;
 //        b. the depth buffer is read back into an OcclusionBuffer (max-depth pyramid, CPU);
-//        c. every other node of the draw set is tested against it and drawn unless its bounding box lies
-//           wholly behind what pass (a) drew; every node's "visible" mark for the next frame is set
-//           from the same test.
-//      A node is only left out when this frame's own depth hides it, so culling never opens a hole, and
-//      last frame's answer only decides the order. Multisampled framebuffers are not read: no culling.
+//        c. every node of the draw set is tested against it (its bounding volume, then its occludee tree
+//           top-down) and the leaves that may be visible and were not drawn in (a) are drawn now, merged
+//           into runs (glMultiDrawElements); every leaf's "visible" mark for the next frame is set from
+//           the same test.
+//      A leaf is only left out when this frame's own depth hides it (or it lies outside the viewport), so
+//      culling never opens a hole, and last frame's answer only decides the order. Multisampled
+//      framebuffers are not read: no culling.
 //      The read-back is a sync point, so when a frame's test hides under a tenth of the draw set's
 //      triangles the next 15 frames are drawn in one pass without it, then the view is probed again.
 // The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
@@ -76,7 +79,7 @@ struct TilesetFrameStats {
     std::uint64_t failedTiles = 0;
     bool settled = false;             // see TilesetView::settled
     std::uint32_t occludedNodes = 0;      // of the draw set: hidden behind this frame's depth, not drawn
-    std::uint64_t occludedTriangles = 0;  // their triangles
+    std::uint64_t occludedTriangles = 0;  // of the draw set, not drawn: hidden nodes and hidden leaves of drawn ones
     double occlusionMs = 0.0;             // depth read-back (waiting for the GPU to finish pass a) and pyramid
     double occlusionTestMs = 0.0;         // box tests of the draw set
 };
@@ -115,6 +118,11 @@ private:
     void drawSelection(TilesetFrameStats& st);  // drawOrder_, with occlusion culling
     void drawNode(std::uint32_t node);
     bool nodeMayBeVisible(std::uint32_t node) const;  // against occlusion_
+    // Occlusion culling leaf by leaf of a tile's occludee tree (OccludeeTree.h):
+    bool leafSeenLastFrame(std::uint32_t node, std::uint32_t leaf) const;
+    std::uint64_t drawLeaves(std::uint32_t node, std::span<const std::uint32_t> leaves);  // triangles drawn
+    // The leaves seen last frame (seen = true) or the others; the whole tile where it has no draw runs.
+    std::uint64_t drawSeenLastFrame(std::uint32_t node, bool seen);
 
     TilesetViewOptions options_;
     Renderer* renderer_ = nullptr;
@@ -131,6 +139,10 @@ private:
     OcclusionBuffer occlusion_;
     std::vector<float> depthScratch_;
     std::vector<std::uint32_t> visibleFrame_;  // per node: the last frame in which it had visible pixels
+    std::vector<std::uint32_t> allLeavesFrame_;  // per node: the last frame all its leaves were marked visible
+    std::vector<std::vector<std::uint32_t>> leafFrame_;  // per node, per tree node: a leaf's last visible frame
+    std::vector<std::uint32_t> leafScratch_, newLeaves_;
+    std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
     static constexpr int kOcclusionRestFrames = 15;  // one-pass frames after a probe that hid < 10 %
     int occlusionRestFrames_ = 0;
