@@ -303,7 +303,9 @@ TEST(TilesetRender, OcclusionCullingDrawsOnlyTheSeenPartsOfATile) {
     CITYLOD_REQUIRE_GL();
     const auto dir = std::filesystem::path(testOutputDir()) / "tileset-occlusion-parts";
     std::filesystem::remove_all(dir);
-    auto ts = writeTestTileset(dir);
+    TestTilesetOptions rootBuildings;
+    rootBuildings.rootHoldsBuildings = true;  // 16 buildings in one tile: 192 triangles, 8 x 8 columns at most
+    auto ts = writeTestTileset(dir, rootBuildings);
     ASSERT_TRUE(ts.ok()) << ts.error().message;
     const Box3& front = ts->leafWorldBoxes.at(1);
     Camera c;

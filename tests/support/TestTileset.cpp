@@ -134,10 +134,10 @@ Result<TestTileset> writeTestTileset(const std::filesystem::path& dir, const Tes
     struct Content { std::string uri; std::vector<BoxMesh> boxes; int leaf; };
     std::vector<Content> contents;
     const BoxMesh rootBox = unionOf(leaves);
-    const int root = addNode(-1, rootBox, 16.0, 2, "tiles/L2_0.glb", 12);
+    const int root = addNode(-1, rootBox, 16.0, 2, "tiles/L2_0.glb", o.rootHoldsBuildings ? 12 * leaves.size() : 12);
     tree.nodes[std::size_t(root)].transform = rootTransform;
     tree.nodes[std::size_t(root)].worldTransform = rootTransform;
-    contents.push_back({"tiles/L2_0.glb", {rootBox}, -1});
+    contents.push_back({"tiles/L2_0.glb", o.rootHoldsBuildings ? leaves : std::vector<BoxMesh>{rootBox}, -1});
     for (int q = 0; q < 4; ++q) {
         std::vector<BoxMesh> group;
         std::vector<int> groupLeaves;

@@ -31,6 +31,7 @@ struct TestTilesetOptions {
     glm::dvec3 origin{500.0, -300.0, 10.0};  // root transform translation
     int corruptLeaf = -1;   // leaf index 0..15 whose GLB is truncated to half its size
     int missingLeaf = -1;   // leaf index 0..15 whose GLB is not written
+    bool rootHoldsBuildings = false;  // the root's content is all sixteen buildings (192 triangles), not one box
 };
 
 struct TestTileset {

@@ -165,7 +165,8 @@ TEST(OcclusionBuffer, ABoxOutsideTheViewportIsHidden) {
 }
 
 TEST(OccludeeTree, SortedIndicesMakeEveryNodeOneRunAndKeepEachTriangle) {
-    // Four 2 m triangles at the corners of a 100 m square, in an order that is not the tree's: the 8 x 8
+    // (No lower bound on triangles per leaf here: 0.) Four 2 m triangles at the corners of a 100 m square,
+    // in an order that is not the tree's: the 8 x 8
     // grid puts each in its own corner column, so the tree has four leaves under two levels of inner
     // nodes. After sorting, each leaf's run in the index buffer holds exactly its own triangle (checked by
     // the corner position), the root's run is the whole buffer, and the multiset of triangles, with their
@@ -177,7 +178,7 @@ TEST(OccludeeTree, SortedIndicesMakeEveryNodeOneRunAndKeepEachTriangle) {
     Box3 bounds;
     for (const glm::vec3& v : p.positions) bounds.extend(glm::dvec3(v));
     const OccludeeMesh mesh{glm::dvec3(0.0), p.positions, &indices};
-    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds);
+    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds, 32, 8.0, 0);
     ASSERT_TRUE(tree.hasRuns());
     ASSERT_EQ(tree.leafOrder.size(), 4u);
     EXPECT_EQ(tree.primitives, 1u);
@@ -228,7 +229,7 @@ TEST(OccludeeTree, VisibleLeavesAreThoseNotBehindTheWall) {
     Box3 bounds;
     for (const glm::vec3& v : p.positions) bounds.extend(glm::dvec3(v));
     const OccludeeMesh mesh{glm::dvec3(0.0), p.positions, &indices};
-    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds);
+    const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds, 32, 8.0, 0);
     OcclusionBuffer leftWall, fullWall, unbuilt;
     leftWall.build(depthImage(0, 0, 32, kSize, 10.0), kSize, kSize, clipFromWorld());
     fullWall.build(depthImage(0, 0, kSize, kSize, 10.0), kSize, kSize, clipFromWorld());

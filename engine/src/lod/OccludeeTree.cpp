@@ -20,14 +20,16 @@ struct MeshView {
 
 // The tree; columnOf[m][t] receives the tree leaf of triangle t of mesh m (kNoColumn: no valid corner).
 OccludeeTree buildTree(std::span<const MeshView> meshes, const Box3& all, int maxGrid, double minCell,
-                       std::vector<std::vector<std::uint32_t>>* leafOf) {
+                       std::size_t minLeafTriangles, std::vector<std::vector<std::uint32_t>>* leafOf) {
     OccludeeTree tree;
     std::size_t triangles = 0;
     for (const MeshView& m : meshes) triangles += m.indices.size() / 3;
     if (all.empty() || triangles == 0) return tree;
     const glm::dvec3 size = all.size();
     int n = 1;
-    while (n < maxGrid && std::max(size.x, size.y) / (2 * n) >= minCell) n *= 2;
+    while (n < maxGrid && std::max(size.x, size.y) / (2 * n) >= minCell &&
+           std::size_t(2 * n) * std::size_t(2 * n) * minLeafTriangles <= triangles)
+        n *= 2;
     const double cx = std::max(size.x / n, 1e-6), cy = std::max(size.y / n, 1e-6);
     // levels[k]: (n >> k)^2 column boxes; level 0 from the triangles, each next one by union.
     std::vector<std::vector<Box3>> levels(1, std::vector<Box3>(std::size_t(n) * std::size_t(n)));
@@ -115,14 +117,15 @@ std::uint64_t OccludeeTree::nodeTriangles(std::uint32_t node) const {
 OccludeeTree occludeeTree(const Scene& scene, int maxGrid, double minCell) {
     std::vector<MeshView> views;
     for (const MeshPrimitive& p : scene.primitives) views.push_back({p.origin, p.positions, p.indices});
-    return buildTree(views, scene.bounds, maxGrid, minCell, nullptr);
+    return buildTree(views, scene.bounds, maxGrid, minCell, 0, nullptr);
 }
 
-OccludeeTree occludeeTreeSortingIndices(std::span<const OccludeeMesh> meshes, const Box3& bounds, int maxGrid, double minCell) {
+OccludeeTree occludeeTreeSortingIndices(std::span<const OccludeeMesh> meshes, const Box3& bounds, int maxGrid, double minCell,
+                                        std::size_t minLeafTriangles) {
     std::vector<MeshView> views;
     for (const OccludeeMesh& m : meshes) views.push_back({m.origin, m.positions, *m.indices});
     std::vector<std::vector<std::uint32_t>> leafOf;
-    OccludeeTree tree = buildTree(views, bounds, maxGrid, minCell, &leafOf);
+    OccludeeTree tree = buildTree(views, bounds, maxGrid, minCell, minLeafTriangles, &leafOf);
     if (tree.empty()) return tree;
     const std::size_t nodes = tree.boxes.size();
     // Depth-first leaf order (children in order): every subtree's leaves are consecutive.

@@ -66,9 +66,11 @@ struct OccludeeMesh {
 };
 // The tree over `meshes` (bounds: their world bounds, as Scene::bounds), with draw runs: every index
 // buffer is reordered by triangle (each triangle's three indices kept together and in order, so winding
-// is unchanged) and runs[] index the reordered buffers.
+// is unchanged) and runs[] index the reordered buffers. The grid is also no finer than minLeafTriangles
+// per column on average: every box costs a test per frame, and a box of a few triangles saves less
+// drawing than its test costs (a one-building tile of 16 triangles gets its root box only).
 OccludeeTree occludeeTreeSortingIndices(std::span<const OccludeeMesh> meshes, const Box3& bounds, int maxGrid = 32,
-                                        double minCell = 8.0);
+                                        double minCell = 8.0, std::size_t minLeafTriangles = 8);
 
 // False when every leaf box is hidden, found top-down (a hidden box ends its subtree); true for an
 // empty tree (nothing known).
