@@ -41,7 +41,7 @@ struct PreparedModel::Impl {
     std::vector<PreparedPrimitive> primitives;
     std::vector<std::vector<Image>> textures;  // RGBA mip chains, level 0 first
     Box3 bounds;
-    OccludeeTree occludees;  // occludeeTree (OcclusionBuffer.h)
+    OccludeeTree occludees;  // occludeeTreeSortingIndices (OccludeeTree.h): `primitives` indices are sorted by it
     std::size_t closedFeatures = 0, openFeatures = 0;
     std::size_t bytes = 0;
 };

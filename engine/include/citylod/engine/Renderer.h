@@ -58,7 +58,8 @@ public:
     std::size_t triangleCount() const;
     std::size_t gpuBytes() const;
     const Box3& bounds() const;
-    // Boxes that together contain every triangle (occludeeTree in OcclusionBuffer.h), for occlusion tests.
+    // Boxes that together contain every triangle, with the index runs of each (occludeeTreeSortingIndices in
+    // OccludeeTree.h), for occlusion tests and for drawing parts of the model (drawRuns).
     const OccludeeTree& occludees() const;
 
     struct Impl;
