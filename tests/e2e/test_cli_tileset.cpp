@@ -144,6 +144,25 @@ TEST(CliTileset, RealtimePlaysThePathByTheClock) {
     EXPECT_EQ(runCitylod({"render", dir.string(), "--realtime", "1"}, false).exitCode, 2);
 }
 
+TEST(CliTileset, SettledPathWithRepeatTimesEveryCamera) {
+    // --settle-each --repeat 3: each of the 4 cameras is settled, then drawn 3 more times; one log row and
+    // one reported frame time per camera (the median of its 3), and the summary counts 4 frames.
+    const fs::path dir = makeTileset("cli-tileset-repeat");
+    const fs::path path = fs::path(testOutputDir()) / "cli-tileset-repeat.json";
+    ASSERT_EQ(runCitylod({"path", dir.string(), "--out", path.string()}, false).exitCode, 0);
+    const fs::path log = fs::path(testOutputDir()) / "cli-tileset-repeat.csv";
+    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--frames", "4", "--settle-each", "--repeat",
+                         "3", "--no-images", "--width", "96", "--height", "64", "--frame-log", log.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("4 frames"), std::string::npos) << r.out;
+    auto csv = readFileBytes(log);
+    ASSERT_TRUE(csv.ok());
+    EXPECT_EQ(lines(std::string(csv->begin(), csv->end())).size(), 5u) << "a header and one row per camera";
+    // --repeat times a held, settled camera: without --settle-each, or out of range, it is bad input.
+    EXPECT_EQ(runCitylod({"render", dir.string(), "--path", path.string(), "--repeat", "3", "--no-images"}, false).exitCode, 2);
+    EXPECT_EQ(runCitylod({"render", dir.string(), "--path", path.string(), "--settle-each", "--repeat", "0"}, false).exitCode, 2);
+}
+
 TEST(CliTileset, BadOptionsAreBadInput) {
     const fs::path dir = makeTileset("cli-tileset-bad");
     auto r = runCitylod({"render", dir.string(), "--metric", "meters"}, false);

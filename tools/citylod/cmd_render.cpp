@@ -47,6 +47,7 @@ struct RenderOptions {
     TilesetCliOptions tiles;
     std::string path;
     bool settleEach = false;
+    int repeat = 1;  // with --settle-each: timed frames per camera, their median kept
     bool noImages = false;
     std::string frameLog;
     double realtime = -1.0;  // < 0: off; 0: the whole path; > 0: its first `realtime` seconds
@@ -195,6 +196,9 @@ Result<void> runTileset(const RenderOptions& o) {
     if (o.realtime >= 0.0 && o.settleEach)
         return makeError(ErrorCode::InvalidInput, "--realtime and --settle-each exclude each other: real time "
                                                   "does not wait for tiles");
+    if (o.repeat > 1 && !o.settleEach)
+        return makeError(ErrorCode::InvalidInput, "--repeat needs --settle-each (it times a held camera after its "
+                                                  "selection completed)");
     auto viewOptions = o.tiles.toViewOptions();
     if (!viewOptions) return viewOptions.error();
     if (auto ok = checkSectionOptions(o); !ok) return ok;
@@ -265,11 +269,18 @@ Result<void> runTileset(const RenderOptions& o) {
                 settle(v, p, cam, settings, o.settleTimeout);
                 glFinish();  // the settling frames' raster is queued: the timed frame must not wait for it
             }
-            const auto t0 = Clock::now();
-            v.frame(p.drawFramebuffer(), p.framebufferSize(), cam, settings);
-            p.present();
-            glFinish();
-            wall.push_back(msSince(t0));
+            // --repeat: the held camera is timed that many times and the median kept, so one slow frame
+            // on a noisy machine does not decide the camera's number.
+            std::vector<double> held;
+            for (int r = 0; r < std::max(1, o.settleEach ? o.repeat : 1); ++r) {
+                const auto t0 = Clock::now();
+                v.frame(p.drawFramebuffer(), p.framebufferSize(), cam, settings);
+                p.present();
+                glFinish();
+                held.push_back(msSince(t0));
+            }
+            std::nth_element(held.begin(), held.begin() + std::ptrdiff_t(held.size() / 2), held.end());
+            wall.push_back(held[held.size() / 2]);
             if (log) {
                 const TilesetFrameStats& s = v.stats();
                 int maxLevel = 0;
@@ -435,6 +446,10 @@ Command registerRender(CLI::App& app) {
     sub->add_option("--path", o->path, "Tilesets: camera path JSON (citylod path); renders --frames images spread "
                                        "evenly over it into the --out folder");
     sub->add_flag("--settle-each", o->settleEach, "With --path: wait for each frame's selection to complete");
+    sub->add_option("--repeat", o->repeat,
+                    "With --settle-each: time each camera this many frames and report their median as its "
+                    "frame time (steadier on a noisy machine; the frame log's other columns are the last frame's)")
+        ->check(CLI::Range(1, 1000));
     sub->add_flag("--no-images", o->noImages, "With --path: measure frame times only, write no images");
     sub->add_option("--realtime", o->realtime,
                     "With --path: play the path in real time for this many seconds (0: all of it): each frame shows "

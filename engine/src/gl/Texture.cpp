@@ -84,11 +84,15 @@ float defaultMaxAnisotropy() {
         const float v = std::strtof(env, &end);
         if (end != env && v >= 1.0f) return std::min(v, 16.0f);
     }
+    return isSoftwareRenderer() ? 1.0f : 4.0f;
+}
+
+bool isSoftwareRenderer() {
     const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     const std::string_view renderer = r ? r : "";
     for (std::string_view software : {"llvmpipe", "softpipe", "swrast", "SwiftShader"})
-        if (renderer.find(software) != std::string_view::npos) return 1.0f;
-    return 4.0f;
+        if (renderer.find(software) != std::string_view::npos) return true;
+    return false;
 }
 
 Texture Texture::renderTarget(GLenum internalFormat, int width, int height, int samples) {

@@ -16,6 +16,8 @@ namespace citylod::gl {
 // kilometres) took over 100 s with 4x anisotropy against 5 s without (docs/benchmarks.md). The environment
 // variable CITYLOD_ANISOTROPY=N (1..16) overrides it. Needs a current context.
 float defaultMaxAnisotropy();
+// True when the current context's GL_RENDERER is a CPU rasterizer (llvmpipe, softpipe, swrast, SwiftShader).
+bool isSoftwareRenderer();
 
 class Texture {
 public:

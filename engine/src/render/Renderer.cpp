@@ -52,6 +52,8 @@ struct Renderer::Impl {
     std::optional<SectionCaps> caps;
     SectionFrame sectionFrame;
     float maxAnisotropy = 1.0f;  // gl::defaultMaxAnisotropy() of the context the renderer was created on
+    std::size_t flushTriangles = 0, flushDraws = 0;  // 0: never flush mid-frame (hardware GPUs)
+    std::size_t trianglesAtFlush = 0, drawsAtFlush = 0;
     std::vector<GLsizei> runCounts;         // drawRuns scratch
     std::vector<const void*> runOffsets;
 };
@@ -80,6 +82,10 @@ Result<Renderer> Renderer::create() {
     if (!caps) return caps.error();
     r.impl_->caps = std::move(*caps);
     r.impl_->maxAnisotropy = gl::defaultMaxAnisotropy();
+    if (gl::isSoftwareRenderer()) {
+        r.impl_->flushTriangles = 10000;
+        r.impl_->flushDraws = 128;
+    }
     return r;
 }
 
@@ -125,6 +131,7 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     Impl& s = *impl_;
     s.frameStart = std::chrono::steady_clock::now();
     s.stats = FrameStats{};
+    s.trianglesAtFlush = s.drawsAtFlush = 0;
     s.settings = settings;
     s.eye = camera.eye;
     s.rotationView = camera.rotationView();
@@ -255,6 +262,16 @@ void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<Index
             glMultiDrawElements(GL_TRIANGLES, s.runCounts.data(), GL_UNSIGNED_INT, s.runOffsets.data(), GLsizei(s.runCounts.size()));
         }
         ++s.stats.draws;
+    }
+    // Software rasterizers bin a frame's draws on this thread and rasterize only when the scene is flushed,
+    // so without flushes the raster threads wait for the whole frame to be binned and then the render
+    // thread waits for them. A flush every few thousand triangles or hundred draws lets them overlap
+    // (docs/benchmarks.md, session 5: also removes the 100 ms spikes of a held street camera).
+    if (s.flushTriangles > 0 && (s.stats.triangles - s.trianglesAtFlush >= s.flushTriangles ||
+                                 s.stats.draws - s.drawsAtFlush >= s.flushDraws)) {
+        glFlush();
+        s.trianglesAtFlush = s.stats.triangles;
+        s.drawsAtFlush = s.stats.draws;
     }
 }
 
