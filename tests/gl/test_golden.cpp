@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <vector>
 
 using namespace citylod;
 
@@ -147,4 +149,38 @@ TEST(Golden, RailwayMatchesGoldenAndShowsTextures) {
         return n > 0 ? sum / n : 0.0;
     };
     EXPECT_GT(sat(textured), sat(untextured) + 10.0);
+}
+
+// Mid-frame flushes (Renderer: every 10,000 triangles or 128 draws on software rasterizers, set by
+// CITYLOD_FLUSH_TRIANGLES) only hand queued work to the raster threads early: a frame flushed after every
+// model must look like one flushed only at the end. The boxes scene is drawn one model per primitive so
+// that there is something between flushes.
+TEST(Golden, FlushingMidFrameKeepsTheImage) {
+    CITYLOD_REQUIRE_GL();
+    const Scene scene = makeBoxesScene();
+    ASSERT_GT(scene.primitives.size(), 2u);
+    const auto renderWithFlushEvery = [&](const char* triangles) {
+        setenv("CITYLOD_FLUSH_TRIANGLES", triangles, 1);
+        auto fb = gl::Framebuffer::create(kW, kH);
+        auto renderer = Renderer::create();
+        unsetenv("CITYLOD_FLUSH_TRIANGLES");
+        EXPECT_TRUE(fb.ok() && renderer.ok());
+        if (!fb || !renderer) return Image{};
+        std::vector<GpuModel> models;
+        for (std::size_t i = 0; i < scene.primitives.size(); ++i) {
+            Scene one = scene;
+            one.primitives = {scene.primitives[i]};
+            models.push_back(renderer->upload(one));
+        }
+        renderer->beginFrame(fb->id(), {kW, kH}, boxesCamera(), RenderSettings{});
+        for (const GpuModel& m : models) renderer->draw(m);
+        renderer->endFrame();
+        return fb->readPixels();
+    };
+    const Image everyModel = renderWithFlushEvery("1");
+    const Image atTheEnd = renderWithFlushEvery("0");
+    ASSERT_FALSE(everyModel.empty());
+    ASSERT_FALSE(atTheEnd.empty());
+    const test::ImageComparison c = test::compareImages(everyModel, atTheEnd, test::ImageTolerance{8, 0.0005, 0.1});
+    EXPECT_TRUE(c.passed) << c.summary();
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 
 namespace citylod {
@@ -85,6 +86,16 @@ Result<Renderer> Renderer::create() {
     if (gl::isSoftwareRenderer()) {
         r.impl_->flushTriangles = 10000;
         r.impl_->flushDraws = 128;
+    }
+    // CITYLOD_FLUSH_TRIANGLES=N overrides the flush interval (0: never flush mid-frame), so the two can be
+    // timed side by side in one build.
+    if (const char* env = std::getenv("CITYLOD_FLUSH_TRIANGLES")) {
+        char* end = nullptr;
+        const long n = std::strtol(env, &end, 10);
+        if (end != env && *end == '\0' && n >= 0) {
+            r.impl_->flushTriangles = static_cast<std::size_t>(n);
+            r.impl_->flushDraws = n > 0 ? std::max<std::size_t>(1, static_cast<std::size_t>(n) / 80) : 0;
+        }
     }
     return r;
 }
