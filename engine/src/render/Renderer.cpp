@@ -341,6 +341,9 @@ FrameStats Renderer::endFrame() {
     enableClipDistances(0);
     glBindVertexArray(0);
     s.stats.gpuMs = s.timer.collect(false);
+    // Software rasterizers start on what is queued now, not at the swap or glFinish: the caller may
+    // still do CPU work (TilesetView uploads tiles here).
+    if (s.flushTriangles > 0) glFlush();
     s.stats.cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - s.frameStart).count();
     return s.stats;
 }

@@ -254,7 +254,6 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     TilesetFrameStats& st = stats_;
     st = TilesetFrameStats{};
 
-    streamer_->beginFrame();
     const auto selectStart = Clock::now();
     const ViewState view = viewFromCamera(camera, std::max(extent.width, 1), std::max(extent.height, 1));
     if (selector_->options().sectionPlanes.size() != settings.section.planes.size() ||
@@ -308,6 +307,12 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
         for (const HandleLines& h : sectionHandleLines(settings.section, bounds()))
             renderer_->drawLines(h.segments, h.color, true);
     st.render = renderer_->endFrame();
+    // Complete only if nothing was queued, decoding or waiting for upload when this frame was selected.
+    const bool idleWhenSelected = streamer_->idle();
+    // Uploads last: the frame's draws are handed to the rasterizer by now (endFrame flushes on software
+    // rasterizers), so llvmpipe's raster threads finish the frame while this thread copies tiles (and
+    // llvmpipe zeroes their new textures); the next frame's selection sees them resident.
+    streamer_->beginFrame();
 
     const StreamStats& ss = streamer_->stats();
     st.uploadMs = ss.uploadMsThisFrame;
@@ -318,7 +323,7 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     st.queued = ss.queued;
     st.loadCandidates = selection_.loadCandidates;
     st.failedTiles = ss.failedTotal;
-    st.settled = selection_.loadCandidates == 0 && streamer_->idle();
+    st.settled = selection_.loadCandidates == 0 && idleWhenSelected;
     st.frameCpuMs = msSince(start);
     return st;
 }

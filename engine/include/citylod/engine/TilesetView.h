@@ -1,11 +1,10 @@
 #pragma once
-// TilesetView: one streamed, LoD-selected tileset drawn per frame. It ties the pieces together in the
-// order cesium-native's Tileset::updateView uses:
-//   1. TileStreamer::beginFrame  - finished decodes are uploaded within the time budget (render thread)
-//   2. LodSelector::select       - GPU-free: draw set + prioritised load requests from the residency
-//   3. TileStreamer::request     - the queue is replaced (stale requests cancelled), LRU eviction that
+// TilesetView: one streamed, LoD-selected tileset drawn per frame. It ties the pieces together much as
+// cesium-native's Tileset::updateView does:
+//   1. LodSelector::select       - GPU-free: draw set + prioritised load requests from the residency
+//   2. TileStreamer::request     - the queue is replaced (stale requests cancelled), LRU eviction that
 //                                  spares the draw set
-//   4. Renderer                  - one GpuModel per drawn node, camera-relative, plus debug views
+//   3. Renderer                  - one GpuModel per drawn node, camera-relative, plus debug views
 //      With occlusion culling (TilesetViewOptions::occlusionCulling, on by default) the draw set goes out
 //      in two passes, front to back within each (two-pass occlusion culling, as GPU-driven renderers do):
 //        a. what had visible pixels last frame is drawn: per tile, the leaves of its occludee tree
@@ -20,6 +19,9 @@
 //      framebuffers are not read: no culling.
 //      The read-back is a sync point, so when a frame's test hides under a tenth of the draw set's
 //      triangles the next 15 frames are drawn in one pass without it, then the view is probed again.
+//   4. TileStreamer::beginFrame  - finished decodes are uploaded within the time budget (render thread),
+//      after the frame's draws went to the rasterizer, so on llvmpipe the copies overlap its raster
+//      threads; they are drawn from the next frame on. settled() still describes the selection drawn.
 // The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
 // the same cut for the same camera and residency. All calls are for the GL thread; the view must be
 // destroyed there too (it frees GPU resources), and before the Renderer it was opened with.
