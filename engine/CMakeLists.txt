@@ -61,6 +61,7 @@ add_library(citylod_engine
   src/render/Camera.cpp
   src/render/Renderer.cpp
   src/render/PreparedModel.cpp
+  src/render/TextureLevels.cpp
   src/render/Section.cpp
   src/render/SectionCaps.cpp
   src/render/SectionPick.cpp

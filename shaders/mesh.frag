@@ -4,6 +4,7 @@
 in vec3 vNormal;
 in vec2 vUv;
 in vec3 vViewPos;
+flat in vec4 vFlatColor;
 
 uniform vec4 uBaseColor;
 uniform vec4 uTint;  // debug colour (rgb, linear) replacing uTint.a of the albedo; a = 0 leaves it
@@ -20,7 +21,7 @@ void main() {
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;
     vec4 albedo = uBaseColor;
-    if (uHasTexture) albedo *= texture(uTexture, vUv);
+    if (uHasTexture) albedo *= vFlatColor.a > 0.5 ? vec4(vFlatColor.rgb, 1.0) : texture(uTexture, vUv);
     albedo.rgb = mix(albedo.rgb, uTint.rgb, uTint.a);
     float sun = max(dot(n, uSunDirection), 0.0);
     // Sky light from above, bounce light from the ground, both nearly neutral so surface colours read

@@ -133,3 +133,47 @@ TEST(GlObjects, TimerQueryMeasuresSomething) {
     EXPECT_GE(*t, 0.0);
     EXPECT_LT(*t, 10000.0);
 }
+
+// No GL needed: Renderer::prepare on a 64x64 texture, black but for texels (10..11, 20..21) in red. Triangle
+// A (vertices 0, 1, 2) is textured; triangle B (2, 3, 4) has point UVs at the red texels' shared corner
+// (11, 21) / 64, which GL would magnify from level 0 as pure red. B gets the red as a vertex colour
+// (r·65536 + g·256 + b); vertex 2 is shared with A, so B gets its own copy (vertex 5) and A's keeps -1
+// ("sample the texture"). A maps 64 texels over 2 m along x and (11, 21) texels over 2 m along y:
+// A = [[32, 5.5], [0, 10.5]] texels per metre, RMS sqrt((1024 + 30.25 + 110.25) / 2) = 24.1. Seen at
+// no more than 0.5 px/m, levels 0..2 could go (level 3: 3 texels per metre, over twice 0.5), but the
+// trimmed base keeps a 32-texel side, so only level 0 goes.
+TEST(PreparedModel, PointUvTrianglesGetAVertexColourAndUnneededLevelsGo) {
+    Scene s;
+    Image img = makeImage(64, 64, 3, 0);
+    for (int y = 20; y < 22; ++y)
+        for (int x = 10; x < 12; ++x) img.at(x, y)[0] = 255;
+    s.textures.push_back(Texture{"t", img});
+    s.materials.push_back(SceneMaterial{"m", glm::vec4(1.0f), 0, false});
+    MeshPrimitive p;
+    const glm::vec2 red(11.0f / 64, 21.0f / 64);
+    p.positions = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {2, 2, 0}, {-2, 2, 0}};
+    p.normals.assign(5, glm::vec3(0, 0, 1));
+    p.uvs = {{0, 0}, {1, 0}, red, red, red};
+    p.indices = {0, 1, 2, 2, 3, 4};
+    p.material = 0;
+    s.primitives.push_back(p);
+    const PreparedModel untrimmed = Renderer::prepare(s);
+    const PreparedPrimitive& g = untrimmed.impl().primitives.at(0);
+    ASSERT_EQ(g.interleaved.size(), 6 * kPreparedVertexFloats) << "vertex 2 is copied for triangle B";
+    const auto flat = [&](std::size_t v) { return g.interleaved[v * kPreparedVertexFloats + 10]; };
+    const float kRed = float(255 << 16);
+    EXPECT_EQ(flat(0), -1.0f);
+    EXPECT_EQ(flat(2), -1.0f) << "triangle A's vertex samples the texture";
+    EXPECT_EQ(flat(3), kRed);
+    EXPECT_EQ(flat(4), kRed);
+    EXPECT_EQ(flat(5), kRed);
+    EXPECT_EQ(g.indices[2], 2u);
+    EXPECT_EQ(g.indices[3], 5u) << "triangle B uses the copy";
+    EXPECT_EQ(untrimmed.trimmedTextureLevels(), 0u);
+    EXPECT_EQ(untrimmed.impl().textures.at(0).size(), 7u);  // 64 .. 1
+    const PreparedModel trimmed = Renderer::prepare(s, 0.5);
+    EXPECT_EQ(trimmed.trimmedTextureLevels(), 1u);
+    EXPECT_EQ(trimmed.impl().textures.at(0).front().width, 32);
+    EXPECT_EQ(trimmed.impl().textures.at(0).size(), 6u);
+    EXPECT_LT(trimmed.gpuBytes(), untrimmed.gpuBytes());
+}

@@ -327,3 +327,102 @@ TEST(TilesetRender, OcclusionCullingDrawsOnlyTheSeenPartsOfATile) {
     const ImageComparison cmp = compareImages(culled.image, plain.image, ImageTolerance{8, 0.0005, 0.2, 256});
     EXPECT_TRUE(cmp.passed) << cmp.summary();
 }
+
+namespace {
+
+// Red roofs: the textured tileset's roofs sample the red texels at one point (TestTilesetOptions::textured).
+std::size_t redPixels(const Image& img) {
+    std::size_t n = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const std::uint8_t* p = img.at(x, y);
+            n += p[0] > 120 && p[0] > 2 * p[1] && p[0] > 2 * p[2];
+        }
+    return n;
+}
+
+TilesetViewOptions texturedView(double tau, bool trim) {
+    TilesetViewOptions o;
+    o.lod.pixelThreshold = tau;
+    o.trimTextures = trim;
+    return o;
+}
+
+bool settle(TilesetView& view, const gl::Framebuffer& fb, const Camera& camera) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end) {
+        view.frame(fb.id(), {kW, kH}, camera, greySky());
+        if (view.settled()) {
+            view.frame(fb.id(), {kW, kH}, camera, greySky());
+            return true;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+}
+
+} // namespace
+
+// Inner tiles are never drawn larger than tau allows, so their textures' finest levels can be left out
+// (TextureLevels.h) without changing the image: the tileset's side faces repeat a 512-texel 2-texel
+// checker 16 times (141-296 texels per metre on the inner tiles, which tau = 120 draws at no more than
+// 2.2-4.1 pixels per metre), so four levels go and the resident bytes drop. The roofs sample two red
+// texels at one point: GL magnifies level 0 there whatever the distance, and level 1 already mixes in
+// the checker, so the red survives only because such triangles are drawn with a vertex colour.
+TEST(TilesetRender, TextureLevelsLeftOutByScreenNeedKeepTheImage) {
+    CITYLOD_REQUIRE_GL();
+    TestTilesetOptions o;
+    o.textured = true;
+    const auto dir = tilesetDir("tileset-textured", o);
+    const Rendered full = renderSettled(dir, texturedView(120.0, false), blockCamera());
+    const Rendered trimmed = renderSettled(dir, texturedView(120.0, true), blockCamera());
+    ASSERT_TRUE(full.settled && trimmed.settled);
+    EXPECT_TRUE(full.failures.empty() && trimmed.failures.empty());
+    ASSERT_GT(full.stats.drawnNodes - full.stats.nodesPerLevel[0], 0u) << "no inner tile drawn: nothing to trim";
+    EXPECT_LT(double(trimmed.stats.residentBytes), 0.8 * double(full.stats.residentBytes));
+    const std::size_t red = redPixels(full.image);
+    EXPECT_GT(red, std::size_t(kW * kH / 50)) << "the roofs should show red";
+    EXPECT_GT(double(redPixels(trimmed.image)), 0.98 * double(red)) << "trimmed roofs lost their colour";
+    const ImageComparison cmp = compareImages(trimmed.image, full.image, ImageTolerance{16, 0.002, 0.5, 256});
+    EXPECT_TRUE(cmp.passed) << cmp.summary();
+}
+
+// A larger tau lets inner tiles grow on screen past the bound they were trimmed for: they are refreshed
+// in place (TileStreamer::refresh) and end up with the bytes of an untrimmed copy, and the image is that
+// of a view opened at the new tau. At tau = 400 in this 240-pixel view the bound is unbounded (a tile may
+// come near the whole view), so every refreshed tile gets its full chain.
+TEST(TilesetRender, RaisingTauRefreshesTrimmedTiles) {
+    CITYLOD_REQUIRE_GL();
+    TestTilesetOptions o;
+    o.textured = true;
+    const auto dir = tilesetDir("tileset-textured-refresh", o);
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    ASSERT_TRUE(fb.ok() && renderer.ok());
+    auto untrimmed = TilesetView::open(dir, *renderer, texturedView(120.0, false));
+    auto view = TilesetView::open(dir, *renderer, texturedView(120.0, true));
+    ASSERT_TRUE(untrimmed.ok() && view.ok());
+    ASSERT_TRUE(settle(**untrimmed, *fb, blockCamera()));
+    ASSERT_TRUE(settle(**view, *fb, blockCamera()));
+    const std::size_t trimmedBytes = (*view)->streamer().stats().residentBytes;
+    (*view)->setOptions(texturedView(400.0, true));
+    ASSERT_TRUE(settle(**view, *fb, blockCamera()));
+    const Image refreshedImage = fb->readPixels();
+    const StreamStats& ss = (*view)->streamer().stats();
+    EXPECT_GT(ss.refreshedTotal, 0u);
+    EXPECT_EQ(ss.refreshing, 0u);
+    EXPECT_GT(ss.residentBytes, trimmedBytes);
+    std::size_t compared = 0;
+    for (std::uint32_t n = 0; n < (*view)->lodTree().nodes.size(); ++n) {
+        if ((*view)->streamer().residency()[n] != TileState::Resident ||
+            (*untrimmed)->streamer().residency()[n] != TileState::Resident)
+            continue;
+        EXPECT_EQ((*view)->streamer().nodeBytes(n), (*untrimmed)->streamer().nodeBytes(n)) << "node " << n;
+        ++compared;
+    }
+    EXPECT_GT(compared, 4u);
+    const Rendered fresh = renderSettled(dir, texturedView(400.0, true), blockCamera());
+    ASSERT_TRUE(fresh.settled);
+    const ImageComparison cmp = compareImages(refreshedImage, fresh.image, ImageTolerance{16, 0.002, 0.5, 256});
+    EXPECT_TRUE(cmp.passed) << cmp.summary();
+}

@@ -1,6 +1,7 @@
 #include "TestTileset.h"
 
 #include "citylod/core/FileIo.h"
+#include "citylod/core/Image.h"
 #include "citylod/core/Tileset.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -24,6 +25,13 @@ template <class T> void appendRaw(std::vector<std::uint8_t>& out, const std::vec
 } // namespace
 
 std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const glm::vec3& baseColor) {
+    return makeBoxesGlb(boxes, baseColor, BoxTexture{});
+}
+
+std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const glm::vec3& baseColor,
+                                       const BoxTexture& texture) {
+    const bool textured = !texture.imageUri.empty();
+    std::vector<glm::vec2> uvs;
     std::vector<glm::vec3> positions, normals;
     std::vector<std::uint32_t> indices;
     // Faces as (normal, u, v) in z-up; corners c + (+-u) + (+-v) counter-clockwise seen from outside.
@@ -40,6 +48,9 @@ std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const 
                     positions.push_back(toYUp(p));
                     normals.push_back(glm::normalize(toYUp(n)));
                 }
+                const float r = texture.repeats;
+                const glm::vec2 faceUvs[4] = {{0, r}, {r, r}, {r, 0}, {0, 0}};
+                for (const glm::vec2& uv : faceUvs) uvs.push_back(axis == 2 && sign > 0 ? texture.roofUv : uv);
                 for (std::uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) indices.push_back(base + k);
             }
     }
@@ -53,7 +64,9 @@ std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const 
     appendRaw(bin, normals);
     appendRaw(bin, indices);
     const std::size_t vBytes = positions.size() * sizeof(glm::vec3), iBytes = indices.size() * 4;
-    char json[4096];
+    const std::size_t uvOffset = bin.size();
+    if (textured) appendRaw(bin, uvs);
+    char json[8192];
     std::snprintf(
         json, sizeof json,
         R"({"asset":{"version":"2.0","generator":"citylod test"},"scene":0,"scenes":[{"nodes":[0]}],)"
@@ -67,6 +80,18 @@ std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const 
         iBytes, positions.size(), double(lo.x), double(lo.y), double(lo.z), double(hi.x), double(hi.y), double(hi.z),
         normals.size(), indices.size());
     std::string j = json;
+    if (textured) {
+        const auto replaceOnce = [&](const std::string& from, const std::string& to) { j.replace(j.find(from), from.size(), to); };
+        replaceOnce(R"("NORMAL":1})", R"("NORMAL":1,"TEXCOORD_0":3})");
+        replaceOnce(R"("metallicFactor":0)", R"("baseColorTexture":{"index":0},"metallicFactor":0)");
+        replaceOnce(R"("target":34963}])", R"("target":34963},{"buffer":0,"byteOffset":)" + std::to_string(uvOffset) +
+                                               R"(,"byteLength":)" + std::to_string(uvs.size() * sizeof(glm::vec2)) + R"(,"target":34962}])");
+        replaceOnce(R"("type":"SCALAR"}])", R"("type":"SCALAR"},{"bufferView":3,"componentType":5126,"count":)" +
+                                                std::to_string(uvs.size()) + R"(,"type":"VEC2"}])");
+        j.pop_back();  // the closing brace
+        j += R"(,"images":[{"uri":")" + texture.imageUri + R"("}],"samplers":[{"wrapS":10497,"wrapT":10497}],)"
+             R"("textures":[{"source":0,"sampler":0}]})";
+    }
     while (j.size() % 4) j += ' ';
     while (bin.size() % 4) bin.push_back(0);
     std::vector<std::uint8_t> glb;
@@ -159,12 +184,30 @@ Result<TestTileset> writeTestTileset(const std::filesystem::path& dir, const Tes
         }
     }
     if (auto w = writeTileset(tree, out.tileset); !w) return w.error();
+    if (o.textured) {
+        Image image = makeImage(kTestTextureSize, kTestTextureSize, 3);
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                std::uint8_t* p = image.at(x, y);
+                const bool red = x < 2 && y < 2, white = ((x / 2) + (y / 2)) % 2 == 0;
+                p[0] = red ? 230 : white ? 240 : 20;
+                p[1] = red ? 20 : white ? 240 : 40;
+                p[2] = red ? 20 : white ? 240 : 140;
+            }
+        if (auto w = writePng(dir / "tiles" / "texture.png", image); !w) return w.error();
+    }
     for (const Content& c : contents) {
         if (c.leaf >= 0 && c.leaf == o.missingLeaf) {
             std::filesystem::remove(dir / c.uri, ec);
             continue;
         }
-        std::vector<std::uint8_t> glb = makeBoxesGlb(c.boxes, glm::vec3(0.72f, 0.72f, 0.70f));
+        BoxTexture texture;
+        if (o.textured) {
+            texture.imageUri = "texture.png";
+            texture.repeats = 16.0f;
+            texture.roofUv = glm::vec2(1.0f / kTestTextureSize);  // the corner of the four red texels
+        }
+        std::vector<std::uint8_t> glb = makeBoxesGlb(c.boxes, o.textured ? glm::vec3(1.0f) : glm::vec3(0.72f, 0.72f, 0.70f), texture);
         if (c.leaf >= 0 && c.leaf == o.corruptLeaf) glb.resize(glb.size() / 2);
         if (auto w = writeFileAtomic(dir / c.uri, glb); !w) return w.error();
     }

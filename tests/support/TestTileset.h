@@ -27,12 +27,29 @@ struct BoxMesh {
 // material of the given linear base colour. z-up input is written y-up: (x, y, z) -> (x, z, -y).
 std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const glm::vec3& baseColor);
 
+// Texturing for makeBoxesGlb: every side face maps the image `repeats` times across (UVs 0..repeats);
+// every top face samples the single point `roofUv` (a flat-coloured roof, as the atlas builder writes).
+struct BoxTexture {
+    std::string imageUri;  // relative to the GLB
+    float repeats = 1.0f;
+    glm::vec2 roofUv{0.0f};
+};
+std::vector<std::uint8_t> makeBoxesGlb(const std::vector<BoxMesh>& boxes, const glm::vec3& baseColor,
+                                       const BoxTexture& texture);
+
 struct TestTilesetOptions {
     glm::dvec3 origin{500.0, -300.0, 10.0};  // root transform translation
     int corruptLeaf = -1;   // leaf index 0..15 whose GLB is truncated to half its size
     int missingLeaf = -1;   // leaf index 0..15 whose GLB is not written
     bool rootHoldsBuildings = false;  // the root's content is all sixteen buildings (192 triangles), not one box
+    // Every tile textured with tiles/texture.png (kTestTextureSize square: a 2-texel checker of white and
+    // dark blue, texels (0..1, 0..1) red), side faces repeating it 16 times, roofs at the red texels'
+    // point (BoxTexture): dense enough that inner tiles drop levels (TextureLevels.h), and a red that
+    // survives only as a vertex colour once level 1 is left out.
+    bool textured = false;
 };
+
+constexpr int kTestTextureSize = 512;
 
 struct TestTileset {
     std::filesystem::path dir;      // holds tileset.json and tiles/

@@ -349,3 +349,59 @@ TEST(LodSelector, InvalidViewGivesAnEmptySelection) {
     sel.select(v, allResident(t), 0, out);
     EXPECT_TRUE(out.draw.empty());
 }
+
+// maxPixelsPerMetre by hand: radius 10, tau 120, h 0.1 in a 720-pixel view of 60°: focal f = 360 / tan 30°
+// = 623.54 px; the switch diameter is 132 px, so the centre shows 132 / 20 = 6.6 px/m and the sphere's near
+// side (d - r = d (1 - 132 / (2 f))) 6.6 / 0.89415 = 7.3814 px/m. SSE (error 2, T 16): 17.6 / 2 = 8.8 px/m
+// at the centre, D = 176 px, 8.8 / (1 - 176 / 1247.08) = 10.246 px/m.
+TEST(LodMetric, MaxPixelsPerMetreMatchesHandComputation) {
+    LodTree t = smallTree(2.0);
+    const double f = 360.0 / std::tan(glm::radians(30.0));
+    LodOptions o;
+    EXPECT_NEAR(maxPixelsPerMetre(t.nodes[0], o, f), 7.3814, 1e-3);
+    o.metric = LodMetric::ScreenSpaceError;
+    EXPECT_NEAR(maxPixelsPerMetre(t.nodes[0], o, f), 10.246, 1e-3);
+    EXPECT_TRUE(std::isinf(maxPixelsPerMetre(t.nodes[1], o, f))) << "a leaf can come arbitrarily near";
+    t.nodes[0].refine = Refine::Add;
+    EXPECT_TRUE(std::isinf(maxPixelsPerMetre(t.nodes[0], o, f))) << "an additive node stays drawn when near";
+    t.nodes[0].refine = Refine::Replace;
+    o.metric = LodMetric::ScreenPixels;
+    o.pixelThreshold = 1200.0;  // D = 1320 px > 2 f * 0.75: the sphere may fill the view
+    EXPECT_TRUE(std::isinf(maxPixelsPerMetre(t.nodes[0], o, f)));
+    EXPECT_TRUE(std::isinf(maxPixelsPerMetre(t.nodes[0], o, 0.0)));
+}
+
+// The bound holds for what the selector really draws: over random views of the fake city with everything
+// resident (no fallbacks), every drawn inner node's nearest surface point lies at a depth of at least
+// d - r, so it is seen at no more than f / (d - r) pixels per metre, and that never exceeds the bound.
+TEST(LodSelector, DrawnInnerNodesStayWithinMaxPixelsPerMetre) {
+    const LodTree t = test::makeFakeCity({});
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    LodSelector sel(t);
+    LodSelection out;
+    const std::vector<TileState> res = allResident(t);
+    int checked = 0;
+    for (int move = 0; move < 2000; ++move) {
+        const glm::dvec3 eye(u(rng) * 768, u(rng) * 768, 2 + u(rng) * 300);
+        const double az = u(rng) * 6.283185, el = -1.2 + u(rng) * 1.4;
+        const ViewState v = lookFrom(eye, {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)}, 30 + u(rng) * 60);
+        LodOptions o;
+        o.pixelThreshold = move % 2 ? 120.0 : 60.0 + 200.0 * u(rng);
+        o.metric = move % 3 == 0 ? LodMetric::ScreenSpaceError : LodMetric::ScreenPixels;
+        sel.setOptions(o);
+        sel.select(v, res, 0, out);
+        const double f = 0.5 * v.viewportHeight / std::tan(0.5 * v.fovyRadians);
+        for (std::uint32_t n : out.draw) {
+            const LodNode& node = t.nodes[n];
+            if (node.childCount == 0) continue;
+            const double bound = maxPixelsPerMetre(node, o, f);
+            if (std::isinf(bound)) continue;
+            const double nearDepth = viewDistance(v, node.center, node.radius, o.distance) - node.radius;
+            ASSERT_GT(nearDepth, 0.0) << "a bounded node reaches behind the eye";
+            EXPECT_LE(f / nearDepth, bound * (1.0 + 1e-9)) << "node " << n << " move " << move;
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 1000);
+}

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -409,4 +410,83 @@ TEST(TileStreamer, PreparedTilesAreMadeOnWorkersAndUploadedOnTheRenderThread) {
     EXPECT_FALSE(up.prepareThreads.empty());
     EXPECT_EQ(up.prepareThreads.count(std::this_thread::get_id()), 0u) << "prepare ran on the render thread";
     EXPECT_EQ(up.uploadThreads, std::set<std::thread::id>{std::this_thread::get_id()});
+}
+
+namespace {
+// Counts uploads per node and allows uploading over a resident node (what a refresh does).
+class RefreshUploader final : public TileUploader {
+public:
+    Result<std::size_t> upload(std::uint32_t node, Scene&& scene) override {
+        ++uploads[node];
+        live[node] = scene.triangleCount() * 36 + std::size_t(uploads[node]);  // bytes change with each copy
+        return live[node];
+    }
+    void release(std::uint32_t node) override {
+        EXPECT_EQ(live.count(node), 1u) << "node " << node << " released but not resident";
+        live.erase(node);
+    }
+    std::map<std::uint32_t, std::size_t> live;
+    std::map<std::uint32_t, int> uploads;
+};
+} // namespace
+
+// refresh() re-decodes a resident node in place: it stays Resident (drawable) throughout, is not a load
+// in flight, and its new copy replaces the old one with its own byte count. Non-resident nodes are ignored.
+TEST(TileStreamer, RefreshReplacesAResidentTileInPlace) {
+    std::array<std::atomic<int>, 4> decodes{};
+    RefreshUploader up;
+    TileStreamer s(
+        4,
+        [&](std::uint32_t n) -> Result<Scene> {
+            ++decodes[n];
+            return fakeScene(n);
+        },
+        up);
+    const std::vector<LoadRequest> want{{1, LoadReason::Wanted, 9, 1}};
+    ASSERT_TRUE(drain(s, want));
+    ASSERT_EQ(s.residency()[1], TileState::Resident);
+    const std::size_t before = s.stats().residentBytes;
+    const std::vector<std::uint32_t> refresh{1, 3};
+    s.refresh(refresh);
+    EXPECT_EQ(s.stats().refreshing, 1u) << "node 3 is not resident: ignored";
+    EXPECT_EQ(s.stats().loadsInFlight, 0u);
+    EXPECT_FALSE(s.idle());
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!s.idle() && std::chrono::steady_clock::now() < end) {
+        s.beginFrame();
+        EXPECT_EQ(s.residency()[1], TileState::Resident);
+        EXPECT_EQ(s.stats().loadsInFlight, 0u);
+        s.request({}, std::vector<std::uint32_t>{1});
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_TRUE(s.idle());
+    EXPECT_EQ(decodes[1].load(), 2);
+    EXPECT_EQ(decodes[3].load(), 0);
+    EXPECT_EQ(up.uploads[1], 2);
+    EXPECT_EQ(s.stats().refreshedTotal, 1u);
+    EXPECT_EQ(s.stats().uploadedTotal, 1u) << "a refresh is not a new load";
+    EXPECT_EQ(s.stats().residentBytes, before + 1) << "the new copy's bytes replace the old one's";
+    EXPECT_EQ(s.nodeBytes(1), up.live[1]);
+}
+
+// A node evicted while its refresh is queued or decoding drops the refresh: nothing is uploaded over a
+// released tile and the streamer ends idle with the node unloaded.
+TEST(TileStreamer, EvictionDropsARefresh) {
+    RefreshUploader up;
+    StreamerOptions o;
+    o.byteBudget = 1000000;
+    TileStreamer s(4, [&](std::uint32_t n) -> Result<Scene> { return fakeScene(n); }, up, o);
+    const std::vector<LoadRequest> want{{1, LoadReason::Wanted, 9, 1}, {2, LoadReason::Wanted, 8, 1}};
+    ASSERT_TRUE(drain(s, want));
+    const std::vector<std::uint32_t> refresh{1};
+    s.refresh(refresh);
+    o.byteBudget = 1;  // only what is drawn this frame stays
+    s.setOptions(o);
+    s.request({}, std::vector<std::uint32_t>{2});
+    EXPECT_EQ(s.residency()[1], TileState::Unloaded);
+    ASSERT_TRUE(drain(s));
+    EXPECT_EQ(s.residency()[1], TileState::Unloaded);
+    EXPECT_EQ(up.live.count(1), 0u);
+    EXPECT_EQ(up.uploads[1], 1);
+    EXPECT_EQ(s.stats().refreshedTotal, 0u);
 }

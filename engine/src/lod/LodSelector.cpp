@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace citylod {
 
@@ -22,6 +23,27 @@ double viewDistance(const ViewState& view, const glm::dvec3& center, double radi
     const double d = mode == DistanceMode::ViewDepth ? glm::dot(rel, glm::normalize(view.forward))
                                                      : glm::length(rel) - radius;
     return std::max(d, view.nearPlane);
+}
+
+double maxPixelsPerMetre(const LodNode& node, const LodOptions& options, double focalPixels) {
+    constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+    if (node.childCount == 0 || node.refine == Refine::Add || !(node.radius > 0.0) || !(focalPixels > 0.0))
+        return kUnbounded;
+    const double grow = 1.0 + options.hysteresis;
+    // The projected diameter at the switch (pixels) and the pixels per metre at the sphere's centre.
+    double diameter = 0.0, centre = 0.0;
+    if (options.metric == LodMetric::ScreenPixels) {
+        diameter = options.pixelThreshold * grow;
+        centre = diameter / (2.0 * node.radius);
+    } else {
+        if (!(node.geometricError > 0.0)) return kUnbounded;
+        centre = options.sseThreshold * grow / node.geometricError;
+        diameter = centre * 2.0 * node.radius;
+    }
+    // (d - r) / d = 1 - D / (2 f).
+    const double nearSide = 1.0 - diameter / (2.0 * focalPixels);
+    if (!(nearSide > 0.25) || !std::isfinite(centre)) return kUnbounded;
+    return centre / nearSide;
 }
 
 LodSelector::LodSelector(const LodTree& tree, const LodOptions& options)

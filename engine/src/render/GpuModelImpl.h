@@ -13,7 +13,10 @@ namespace citylod {
 
 struct GpuPrimitive {
     gl::VertexArray vao;
-    gl::Buffer vertices;  // interleaved position(3) normal(3) uv(2) semantic(1) capable(1: kCapOpen/Outward/Inward) floats
+    // Interleaved floats (kPreparedVertexFloats): position(3) normal(3) uv(2) semantic(1) capable(1:
+    // kCapOpen/Outward/Inward) flatColor(1: -1 samples the texture; else the sRGB colour of a point-UV
+    // triangle as the integer r·65536 + g·256 + b, exact in a float).
+    gl::Buffer vertices;
     gl::Buffer indices;   // uint32
     GLsizei indexCount = 0;
     glm::dvec3 origin{0.0};
@@ -23,6 +26,8 @@ struct GpuPrimitive {
     bool anyCapable = false;  // some vertex belongs to a closed feature (section passes skip it otherwise)
     bool anyInward = false;   // some closed feature faces inward (its stencil pass runs with swapped ops)
 };
+
+constexpr std::size_t kPreparedVertexFloats = 11;
 
 // PreparedModel's CPU data, one entry per GpuPrimitive / gl::Texture to be.
 struct PreparedPrimitive {
@@ -39,7 +44,8 @@ struct PreparedPrimitive {
 
 struct PreparedModel::Impl {
     std::vector<PreparedPrimitive> primitives;
-    std::vector<std::vector<Image>> textures;  // RGBA mip chains, level 0 first
+    std::vector<std::vector<Image>> textures;  // RGBA mip chains, finest kept level first
+    std::size_t trimmedLevels = 0;             // leading levels left out, over all textures
     Box3 bounds;
     OccludeeTree occludees;  // occludeeTreeSortingIndices (OccludeeTree.h): `primitives` indices are sorted by it
     std::size_t closedFeatures = 0, openFeatures = 0;

@@ -4,10 +4,13 @@
 #include "citylod/engine/OcclusionBuffer.h"
 
 #include "citylod/engine/Section.h"
+#include "citylod/engine/TextureLevels.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <span>
 
 namespace citylod {
 
@@ -16,6 +19,7 @@ PreparedModel::~PreparedModel() = default;
 PreparedModel::PreparedModel(PreparedModel&&) noexcept = default;
 PreparedModel& PreparedModel::operator=(PreparedModel&&) noexcept = default;
 std::size_t PreparedModel::gpuBytes() const { return impl_->bytes; }
+std::size_t PreparedModel::trimmedTextureLevels() const { return impl_->trimmedLevels; }
 
 namespace {
 
@@ -87,7 +91,34 @@ std::vector<Image> srgbMipChain(const Image& image) {
     return levels;
 }
 
-PreparedModel Renderer::prepare(const Scene& scene) {
+namespace {
+
+// Level 0 of an RGBA8 sRGB chain sampled at `uv` as GL's bilinear magnification does (texel centres at
+// half-integers, REPEAT wrap, filtered in linear light), back in sRGB bytes.
+glm::u8vec3 sampleLevelZero(const Image& rgba, glm::vec2 uv) {
+    const SrgbTables& t = srgb();
+    const double x = double(uv.x) * rgba.width - 0.5, y = double(uv.y) * rgba.height - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double wx = x - fx, wy = y - fy;
+    const auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
+    const int x0 = wrap(long(fx), rgba.width), x1 = wrap(long(fx) + 1, rgba.width);
+    const int y0 = wrap(long(fy), rgba.height), y1 = wrap(long(fy) + 1, rgba.height);
+    const std::uint8_t* p[4] = {rgba.at(x0, y0), rgba.at(x1, y0), rgba.at(x0, y1), rgba.at(x1, y1)};
+    const double w[4] = {(1 - wx) * (1 - wy), wx * (1 - wy), (1 - wx) * wy, wx * wy};
+    glm::u8vec3 out;
+    for (int c = 0; c < 3; ++c) {
+        double l = 0.0;
+        for (int k = 0; k < 4; ++k) l += w[k] * t.toLinear[p[k][c]];
+        out[c] = t.fromLinear[std::size_t(std::clamp(int(l * 4096.0), 0, 4095))];
+    }
+    return out;
+}
+
+float packFlatColor(glm::u8vec3 c) { return float((std::uint32_t(c.x) << 16) | (std::uint32_t(c.y) << 8) | c.z); }
+
+} // namespace
+
+PreparedModel Renderer::prepare(const Scene& scene, double maxPixelsPerMetre) {
     PreparedModel prepared;
     auto& m = prepared.impl();
     std::vector<int> textureSlot(scene.textures.size(), -1);
@@ -95,51 +126,117 @@ PreparedModel Renderer::prepare(const Scene& scene) {
         if (scene.textures[i].image.empty()) continue;
         textureSlot[i] = int(m.textures.size());
         m.textures.push_back(srgbMipChain(scene.textures[i].image));
-        for (const Image& level : m.textures.back()) m.bytes += level.byteSize();
     }
     const CapabilityReport closed = closedFeatureVertices(scene);
     m.closedFeatures = closed.closedFeatures;
     m.openFeatures = closed.openFeatures;
-    std::vector<const MeshPrimitive*> sources;  // per prepared primitive
+    std::vector<const MeshPrimitive*> sources;      // per prepared primitive
+    std::vector<std::vector<glm::vec3>> extraPositions;  // per prepared primitive: positions of duplicated vertices
+    std::vector<std::uint8_t> use;                  // per vertex: 1 point-UV triangles, 2 textured ones
+    std::vector<std::uint32_t> duplicate;
     for (std::size_t pi = 0; pi < scene.primitives.size(); ++pi) {
         const MeshPrimitive& p = scene.primitives[pi];
         if (p.indices.empty() || p.positions.empty()) continue;
         sources.push_back(&p);
         PreparedPrimitive g;
-        g.interleaved.resize(p.positions.size() * 10);
-        float* out = g.interleaved.data();
-        for (std::size_t i = 0; i < p.positions.size(); ++i, out += 10) {
-            const glm::vec3 n = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
+        g.indices = p.indices;
+        g.origin = p.origin;
+        int sceneTexture = -1;
+        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
+            const SceneMaterial& mat = scene.materials[std::size_t(p.material)];
+            g.baseColor = mat.baseColor;
+            g.doubleSided = mat.doubleSided;
+            if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty()) {
+                g.texture = textureSlot[std::size_t(mat.texture)];
+                if (g.texture >= 0) sceneTexture = mat.texture;
+            }
+        } else {
+            g.baseColor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+        }
+        const std::size_t n = p.positions.size();
+        const auto writeVertex = [&](float* out, std::size_t i, float flatColor) {
+            const glm::vec3 nrm = i < p.normals.size() ? p.normals[i] : glm::vec3(0, 0, 1);
             const glm::vec2 uv = i < p.uvs.size() ? p.uvs[i] : glm::vec2(0.0f);
             const std::uint8_t capable = closed.capable[pi][i];
             g.anyCapable = g.anyCapable || capable != kCapOpen;
             g.anyInward = g.anyInward || capable == kCapInward;
             out[0] = p.positions[i].x; out[1] = p.positions[i].y; out[2] = p.positions[i].z;
-            out[3] = n.x; out[4] = n.y; out[5] = n.z;
+            out[3] = nrm.x; out[4] = nrm.y; out[5] = nrm.z;
             out[6] = uv.x; out[7] = uv.y;
             out[8] = i < p.semantics.size() ? float(p.semantics[i]) : 0.0f;
             out[9] = float(capable);
+            out[10] = flatColor;
+        };
+        // Point-UV triangles (TextureLevels.h) get the colour GL would sample there as a vertex colour, so
+        // the level they sample may be left out. A vertex shared with a textured triangle is duplicated.
+        use.assign(n, 0);
+        if (sceneTexture >= 0) {
+            const Image& image = scene.textures[std::size_t(sceneTexture)].image;
+            for (std::size_t t = 0; t + 3 <= g.indices.size(); t += 3) {
+                const std::uint8_t kind = isPointUvTriangle(p, t, image.width, image.height) ? 1 : 2;
+                for (int k = 0; k < 3; ++k)
+                    if (g.indices[t + k] < n) use[g.indices[t + k]] |= kind;
+            }
         }
-        g.indices = p.indices;
-        g.origin = p.origin;
-        if (p.material >= 0 && std::size_t(p.material) < scene.materials.size()) {
-            const SceneMaterial& mat = scene.materials[std::size_t(p.material)];
-            g.baseColor = mat.baseColor;
-            g.doubleSided = mat.doubleSided;
-            if (mat.texture >= 0 && std::size_t(mat.texture) < textureSlot.size() && !p.uvs.empty())
-                g.texture = textureSlot[std::size_t(mat.texture)];
+        const Image* level0 = sceneTexture >= 0 ? &m.textures[std::size_t(g.texture)].front() : nullptr;
+        const auto flatColorOf = [&](std::size_t i) {
+            return level0 && i < p.uvs.size() ? packFlatColor(sampleLevelZero(*level0, p.uvs[i])) : -1.0f;
+        };
+        g.interleaved.resize(n * kPreparedVertexFloats);
+        for (std::size_t i = 0; i < n; ++i)
+            writeVertex(&g.interleaved[i * kPreparedVertexFloats], i, use[i] == 1 ? flatColorOf(i) : -1.0f);
+        std::vector<glm::vec3> extra;
+        if (sceneTexture >= 0) {
+            duplicate.assign(n, UINT32_MAX);
+            const Image& image = scene.textures[std::size_t(sceneTexture)].image;
+            for (std::size_t t = 0; t + 3 <= g.indices.size(); t += 3) {
+                if (!isPointUvTriangle(p, t, image.width, image.height)) continue;
+                for (int k = 0; k < 3; ++k) {
+                    const std::uint32_t v = g.indices[t + k];
+                    if (v >= n || use[v] != 3) continue;
+                    if (duplicate[v] == UINT32_MAX) {
+                        duplicate[v] = std::uint32_t(n + extra.size());
+                        extra.push_back(p.positions[v]);
+                        g.interleaved.resize(g.interleaved.size() + kPreparedVertexFloats);
+                        writeVertex(&g.interleaved[g.interleaved.size() - kPreparedVertexFloats], v, flatColorOf(v));
+                    }
+                    g.indices[t + k] = duplicate[v];
+                }
+            }
+        }
+        if (!extra.empty()) {
+            extra.insert(extra.begin(), p.positions.begin(), p.positions.end());
+            extraPositions.push_back(std::move(extra));
         } else {
-            g.baseColor = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+            extraPositions.emplace_back();
         }
         g.triangles = p.triangleCount();
         m.bytes += g.interleaved.size() * sizeof(float) + g.indices.size() * sizeof(std::uint32_t);
         m.primitives.push_back(std::move(g));
     }
+    // Leading levels no view of a model this small samples (TextureLevels.h), now that point-UV triangles
+    // no longer read level 0.
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        if (textureSlot[i] < 0) continue;
+        std::vector<Image>& chain = m.textures[std::size_t(textureSlot[i])];
+        int skip = 0;
+        if (std::isfinite(maxPixelsPerMetre) && maxPixelsPerMetre > 0.0) {
+            skip = unneededMipLevels(sparsestTexelsPerMetre(scene, int(i)), maxPixelsPerMetre, int(chain.size()));
+            while (skip > 0 && std::min(chain[std::size_t(skip)].width, chain[std::size_t(skip)].height) < kMinTrimmedTextureSide)
+                --skip;
+        }
+        chain.erase(chain.begin(), chain.begin() + skip);
+        m.trimmedLevels += std::size_t(skip);
+        for (const Image& level : chain) m.bytes += level.byteSize();
+    }
     m.bounds = scene.bounds;
     // The occludee tree, with each index buffer sorted by its leaves so a tile can be drawn in parts.
     std::vector<OccludeeMesh> meshes;
-    for (std::size_t i = 0; i < m.primitives.size(); ++i)
-        meshes.push_back({sources[i]->origin, sources[i]->positions, &m.primitives[i].indices});
+    for (std::size_t i = 0; i < m.primitives.size(); ++i) {
+        const std::span<const glm::vec3> positions =
+            extraPositions[i].empty() ? std::span<const glm::vec3>(sources[i]->positions) : std::span<const glm::vec3>(extraPositions[i]);
+        meshes.push_back({sources[i]->origin, positions, &m.primitives[i].indices});
+    }
     m.occludees = occludeeTreeSortingIndices(meshes, scene.bounds);
     return prepared;
 }

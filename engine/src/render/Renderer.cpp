@@ -100,6 +100,8 @@ Result<Renderer> Renderer::create() {
     return r;
 }
 
+float Renderer::maxAnisotropy() const { return impl_->maxAnisotropy; }
+
 GpuModel Renderer::upload(const Scene& scene) const { return upload(prepare(scene)); }
 
 GpuModel Renderer::upload(PreparedModel&& prepared) const {
@@ -115,12 +117,13 @@ GpuModel Renderer::upload(PreparedModel&& prepared) const {
         g.vertices = gl::Buffer::fromSpan(std::span<const float>(p.interleaved));
         g.indices = gl::Buffer::fromSpan(std::span<const std::uint32_t>(p.indices));
         g.vao = gl::VertexArray::create();
-        const GLsizei stride = 10 * sizeof(float);
+        const GLsizei stride = GLsizei(kPreparedVertexFloats * sizeof(float));
         g.vao.attribute(0, 0, g.vertices, 3, stride, 0);
         g.vao.attribute(1, 0, g.vertices, 3, stride, 3 * sizeof(float));
         g.vao.attribute(2, 0, g.vertices, 2, stride, 6 * sizeof(float));
         g.vao.attribute(3, 0, g.vertices, 1, stride, 8 * sizeof(float));
         g.vao.attribute(4, 0, g.vertices, 1, stride, 9 * sizeof(float));
+        g.vao.attribute(5, 0, g.vertices, 1, stride, 10 * sizeof(float));
         g.anyCapable = p.anyCapable;
         g.anyInward = p.anyInward;
         g.vao.elements(g.indices);

@@ -5,8 +5,10 @@
 
 #include <glm/gtc/constants.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace citylod {
 
@@ -14,18 +16,22 @@ Result<std::size_t> GpuTileStore::upload(std::uint32_t node, Scene&& scene) {
     if (node >= models_.size())
         return makeError(ErrorCode::Internal, "tile store: node " + std::to_string(node) + " out of range");
     models_[node] = renderer_->upload(scene);
+    preparedBound_[node] = std::numeric_limits<double>::infinity();
+    uploadedNodes.push_back(node);
     return models_[node]->gpuBytes();
 }
 
 namespace {
 struct PreparedGpuTile final : PreparedTile {
     PreparedModel model;
+    double bound = std::numeric_limits<double>::infinity();
 };
 } // namespace
 
-std::unique_ptr<PreparedTile> GpuTileStore::prepare(std::uint32_t, const Scene& scene) {
+std::unique_ptr<PreparedTile> GpuTileStore::prepare(std::uint32_t node, const Scene& scene) {
     auto tile = std::make_unique<PreparedGpuTile>();
-    tile->model = Renderer::prepare(scene);
+    if (pixelDensityBound) tile->bound = pixelDensityBound(node) * double(std::max(anisotropy_, 1.0f));
+    tile->model = Renderer::prepare(scene, tile->bound);
     return tile;
 }
 
@@ -34,6 +40,8 @@ Result<std::size_t> GpuTileStore::uploadPrepared(std::uint32_t node, std::unique
     if (node >= models_.size() || !tile)
         return makeError(ErrorCode::Internal, "tile store: node " + std::to_string(node) + " has no prepared model");
     models_[node] = renderer_->upload(std::move(tile->model));
+    preparedBound_[node] = tile->bound;
+    uploadedNodes.push_back(node);
     return models_[node]->gpuBytes();
 }
 

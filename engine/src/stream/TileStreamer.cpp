@@ -12,7 +12,7 @@ TileStreamer::TileStreamer(std::size_t nodeCount, TileDecoder decoder, TileUploa
                            const StreamerOptions& options)
     : decoder_(std::move(decoder)), uploader_(&uploader), options_(options), residency_(nodeCount, TileState::Unloaded),
       bytes_(nodeCount, 0), lastUsed_(nodeCount, 0), drawnFrame_(nodeCount, 0), inFlight_(nodeCount, 0),
-      queuedFlag_(nodeCount, 0) {
+      queuedFlag_(nodeCount, 0), refreshFlag_(nodeCount, 0) {
     residentList_.reserve(nodeCount);
     evictScratch_.reserve(nodeCount);
     oldQueue_.reserve(nodeCount);
@@ -35,15 +35,30 @@ void TileStreamer::setOptions(const StreamerOptions& options) {
 void TileStreamer::workerLoop(std::stop_token stop) {
     for (;;) {
         std::uint32_t node = 0;
+        bool refresh = false;
         {
             std::unique_lock lock(mutex_);
-            if (!wake_.wait(lock, stop, [&] { return !queue_.empty(); })) return;
-            node = queue_.front();
-            queue_.pop_front();
-            queuedFlag_[node] = 0;
+            // Loads first; then refreshes, skipping the ones eviction cancelled.
+            const auto ready = [&] {
+                while (!refreshQueue_.empty() && refreshFlag_[refreshQueue_.front()] != 1) refreshQueue_.pop_front();
+                return !queue_.empty() || !refreshQueue_.empty();
+            };
+            if (!wake_.wait(lock, stop, ready)) return;
+            if (!queue_.empty()) {
+                node = queue_.front();
+                queue_.pop_front();
+                queuedFlag_[node] = 0;
+                started_.push_back(node);
+                ++decoding_;
+            } else {
+                node = refreshQueue_.front();
+                refreshQueue_.pop_front();
+                refresh = true;
+                refreshFlag_[node] = 2;
+                --refreshQueued_;
+                ++refreshDecoding_;
+            }
             inFlight_[node] = 1;
-            started_.push_back(node);
-            ++decoding_;
         }
         Result<Scene> scene = decoder_(node);
         std::unique_ptr<PreparedTile> prepared;
@@ -53,10 +68,36 @@ void TileStreamer::workerLoop(std::stop_token stop) {
         }
         {
             std::lock_guard lock(mutex_);
-            --decoding_;
-            done_.push_back(Decoded{node, std::move(scene), std::move(prepared)});
+            if (refresh) --refreshDecoding_;
+            else --decoding_;
+            done_.push_back(Decoded{node, std::move(scene), std::move(prepared), refresh});
         }
     }
+}
+
+void TileStreamer::refresh(std::span<const std::uint32_t> nodes) {
+    bool any = false;
+    {
+        std::lock_guard lock(mutex_);
+        for (std::uint32_t n : nodes) {
+            if (n >= residency_.size() || residency_[n] != TileState::Resident || inFlight_[n] || refreshFlag_[n]) continue;
+            refreshFlag_[n] = 1;
+            refreshQueue_.push_back(n);
+            ++refreshQueued_;
+            any = true;
+        }
+        countInFlightLocked();
+    }
+    if (any) wake_.notify_all();
+}
+
+void TileStreamer::countInFlightLocked() {
+    std::uint32_t refreshLoads = 0, pendingRefresh = 0;
+    for (const Decoded& d : done_) refreshLoads += d.refresh;
+    for (const Decoded& d : pendingUpload_) pendingRefresh += d.refresh;
+    stats_.queued = static_cast<std::uint32_t>(queue_.size());
+    stats_.loadsInFlight = decoding_ + static_cast<std::uint32_t>(done_.size() + pendingUpload_.size()) - refreshLoads - pendingRefresh;
+    stats_.refreshing = refreshQueued_ + refreshDecoding_ + refreshLoads + pendingRefresh;
 }
 
 void TileStreamer::markStartedLocked() {
@@ -78,6 +119,8 @@ void TileStreamer::beginFrame() {
     for (Decoded& d : doneScratch_) pendingUpload_.push_back(std::move(d));
     doneScratch_.clear();
 
+    // Loads before refreshes (a stable partition keeps each group's order).
+    std::stable_partition(pendingUpload_.begin(), pendingUpload_.end(), [](const Decoded& d) { return !d.refresh; });
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     while (!pendingUpload_.empty()) {
@@ -85,34 +128,54 @@ void TileStreamer::beginFrame() {
         if (stats_.uploadedThisFrame > 0 && spent >= options_.uploadBudgetMs) break;
         Decoded d = std::move(pendingUpload_.front());
         pendingUpload_.pop_front();
-        Result<std::size_t> bytes = d.prepared ? uploader_->uploadPrepared(d.node, std::move(d.prepared))
-                                    : d.scene  ? uploader_->upload(d.node, std::move(d.scene.value()))
-                                               : Result<std::size_t>(d.scene.error());
-        {
-            std::lock_guard lock(mutex_);
-            inFlight_[d.node] = 0;
-        }
-        if (bytes) {
-            residency_[d.node] = TileState::Resident;
-            bytes_[d.node] = *bytes;
-            lastUsed_[d.node] = frame_;
-            residentList_.push_back(d.node);
-            stats_.residentBytes += *bytes;
-            ++stats_.uploadedTotal;
-        } else {
-            residency_[d.node] = TileState::Failed;
-            ++stats_.failedTotal;
-            failures_.push_back(bytes.error().message);
-            spdlog::warn("tile {} failed, its parent stays drawn: {}", d.node, bytes.error().message);
-        }
-        ++stats_.uploadedThisFrame;
+        uploadDecoded(d);
     }
     stats_.uploadMsThisFrame = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     stats_.residentTiles = static_cast<std::uint32_t>(residentList_.size());
     {
         std::lock_guard lock(mutex_);
-        stats_.queued = static_cast<std::uint32_t>(queue_.size());
-        stats_.loadsInFlight = decoding_ + static_cast<std::uint32_t>(done_.size() + pendingUpload_.size());
+        countInFlightLocked();
+    }
+}
+
+void TileStreamer::uploadDecoded(Decoded& d) {
+    if (d.refresh && residency_[d.node] != TileState::Resident) {  // evicted while it was re-decoded
+        std::lock_guard lock(mutex_);
+        inFlight_[d.node] = 0;
+        refreshFlag_[d.node] = 0;
+        return;
+    }
+    Result<std::size_t> bytes = d.prepared ? uploader_->uploadPrepared(d.node, std::move(d.prepared))
+                                : d.scene  ? uploader_->upload(d.node, std::move(d.scene.value()))
+                                           : Result<std::size_t>(d.scene.error());
+    {
+        std::lock_guard lock(mutex_);
+        inFlight_[d.node] = 0;
+        refreshFlag_[d.node] = 0;
+    }
+    ++stats_.uploadedThisFrame;
+    if (d.refresh) {
+        if (bytes) {
+            stats_.residentBytes = stats_.residentBytes - bytes_[d.node] + *bytes;
+            bytes_[d.node] = *bytes;
+            ++stats_.refreshedTotal;
+        } else {
+            spdlog::warn("tile {}: refresh failed, the tile keeps what it had: {}", d.node, bytes.error().message);
+        }
+        return;
+    }
+    if (bytes) {
+        residency_[d.node] = TileState::Resident;
+        bytes_[d.node] = *bytes;
+        lastUsed_[d.node] = frame_;
+        residentList_.push_back(d.node);
+        stats_.residentBytes += *bytes;
+        ++stats_.uploadedTotal;
+    } else {
+        residency_[d.node] = TileState::Failed;
+        ++stats_.failedTotal;
+        failures_.push_back(bytes.error().message);
+        spdlog::warn("tile {} failed, its parent stays drawn: {}", d.node, bytes.error().message);
     }
 }
 
@@ -138,8 +201,7 @@ void TileStreamer::request(std::span<const LoadRequest> loads, std::span<const s
         std::size_t kept = 0;
         for (std::uint32_t n : oldQueue_) kept += queuedFlag_[n];
         stats_.cancelledTotal += oldQueue_.size() - kept;
-        stats_.queued = static_cast<std::uint32_t>(queue_.size());
-        stats_.loadsInFlight = decoding_ + static_cast<std::uint32_t>(done_.size() + pendingUpload_.size());
+        countInFlightLocked();
         markStartedLocked();
     }
     if (!queue_.empty()) wake_.notify_all();
@@ -155,6 +217,13 @@ void TileStreamer::evict() {
               [this](std::uint32_t a, std::uint32_t b) { return lastUsed_[a] < lastUsed_[b]; });
     for (std::uint32_t n : evictScratch_) {
         if (stats_.residentBytes <= options_.byteBudget) break;
+        {
+            std::lock_guard lock(mutex_);
+            if (refreshFlag_[n] == 1) {  // queued, not started: cancel (the worker skips it)
+                refreshFlag_[n] = 0;
+                --refreshQueued_;
+            }
+        }
         uploader_->release(n);
         stats_.residentBytes -= bytes_[n];
         bytes_[n] = 0;

@@ -9,11 +9,35 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <mutex>
+#include <string_view>
 
 namespace citylod {
 
+// What the workers' texture trimming reads (GpuTileStore::pixelDensityBound), as of the last frame.
+struct TextureBound {
+    bool enabled = false;
+    LodMetric metric = LodMetric::ScreenPixels;
+    double pixelThreshold = 0.0, sseThreshold = 0.0, hysteresis = 0.0;
+    double focalPixels = 0.0;  // 0 before the first frame: no bound
+    bool operator==(const TextureBound&) const = default;
+    LodOptions lod() const {
+        LodOptions o;
+        o.metric = metric;
+        o.pixelThreshold = pixelThreshold;
+        o.sseThreshold = sseThreshold;
+        o.hysteresis = hysteresis;
+        return o;
+    }
+};
+
 struct TilesetView::Store {
     GpuTileStore gpu;
+    std::mutex boundMutex;
+    TextureBound bound;
 };
 
 namespace {
@@ -76,7 +100,18 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
         return makeError(ok.error().code, v->tree_.baseDir.string() + ": " + ok.error().message);
     assignLevels(v->tree_, v->lod_);
     v->selector_ = std::make_unique<LodSelector>(v->lod_, options.lod);
-    v->store_ = std::unique_ptr<Store>(new Store{GpuTileStore(renderer, v->tree_.nodes.size())});
+    v->store_ = std::unique_ptr<Store>(new Store{GpuTileStore(renderer, v->tree_.nodes.size()), {}, {}});
+    if (const char* env = std::getenv("CITYLOD_TEXTURE_TRIM"); env && std::string_view(env) == "0")
+        v->options_.trimTextures = false;  // side-by-side timing without trimming, from one build
+    v->store_->gpu.pixelDensityBound = [store = v->store_.get(), lod = &v->lod_](std::uint32_t n) {
+        TextureBound b;
+        {
+            std::lock_guard lock(store->boundMutex);
+            b = store->bound;
+        }
+        if (!b.enabled || n >= lod->nodes.size()) return std::numeric_limits<double>::infinity();
+        return maxPixelsPerMetre(lod->nodes[n], b.lod(), b.focalPixels);
+    };
     v->streamer_ = std::make_unique<TileStreamer>(v->tree_.nodes.size(), makeFileTileDecoder(v->tree_), v->store_->gpu,
                                                   options.stream);
     v->selection_.draw.reserve(v->tree_.nodes.size());
@@ -86,7 +121,10 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
 TilesetView::~TilesetView() = default;
 
 void TilesetView::setOptions(const TilesetViewOptions& options) {
+    const bool trim = options_.trimTextures;
     options_ = options;
+    if (const char* env = std::getenv("CITYLOD_TEXTURE_TRIM"); env && std::string_view(env) == "0")
+        options_.trimTextures = trim;
     selector_->setOptions(options.lod);
     streamer_->setOptions(options.stream);
 }
@@ -265,6 +303,7 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
         lod.sectionPlanes = settings.section.planes;
         selector_->setOptions(lod);
     }
+    updateTextureBound(view);
     selector_->select(view, streamer_->residency(), streamer_->loadsInFlight(), selection_);
     st.selectMs = msSince(selectStart);
     streamer_->request(selection_.loads, selection_.draw);
@@ -313,6 +352,9 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     // rasterizers), so llvmpipe's raster threads finish the frame while this thread copies tiles (and
     // llvmpipe zeroes their new textures); the next frame's selection sees them resident.
     streamer_->beginFrame();
+    // A tile prepared before the bound last grew may have arrived trimmed for the old one.
+    refreshUndertrimmed(store_->gpu.uploadedNodes);
+    store_->gpu.uploadedNodes.clear();
 
     const StreamStats& ss = streamer_->stats();
     st.uploadMs = ss.uploadMsThisFrame;
@@ -321,11 +363,53 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     st.residentTiles = ss.residentTiles;
     st.loadsInFlight = ss.loadsInFlight;
     st.queued = ss.queued;
+    st.refreshing = ss.refreshing;
     st.loadCandidates = selection_.loadCandidates;
     st.failedTiles = ss.failedTotal;
     st.settled = selection_.loadCandidates == 0 && idleWhenSelected;
     st.frameCpuMs = msSince(start);
     return st;
+}
+
+void TilesetView::updateTextureBound(const ViewState& view) {
+    const LodOptions& lod = selector_->options();
+    TextureBound b;
+    b.enabled = options_.trimTextures;
+    b.metric = lod.metric;
+    b.pixelThreshold = lod.pixelThreshold;
+    b.sseThreshold = lod.sseThreshold;
+    b.hysteresis = lod.hysteresis;
+    b.focalPixels = 0.5 * double(view.viewportHeight) / std::tan(0.5 * view.fovyRadians);
+    {
+        std::lock_guard lock(store_->boundMutex);
+        if (store_->bound == b) return;
+        store_->bound = b;
+    }
+    // Rare (a threshold slider, a resize): every resident tile is checked against the new bound.
+    refreshScratch_.clear();
+    const std::span<const TileState> residency = streamer_->residency();
+    for (std::uint32_t n = 0; n < residency.size(); ++n)
+        if (residency[n] == TileState::Resident) refreshScratch_.push_back(n);
+    refreshUndertrimmed(refreshScratch_);
+}
+
+void TilesetView::refreshUndertrimmed(std::span<const std::uint32_t> nodes) {
+    if (nodes.empty()) return;
+    TextureBound b;
+    {
+        std::lock_guard lock(store_->boundMutex);
+        b = store_->bound;
+    }
+    const LodOptions lod = b.lod();
+    std::vector<std::uint32_t> stale;
+    for (std::uint32_t n : nodes) {
+        if (n >= lod_.nodes.size()) continue;
+        const double prepared = store_->gpu.preparedBound(n);
+        if (std::isinf(prepared)) continue;  // nothing was left out
+        const double now = b.enabled ? maxPixelsPerMetre(lod_.nodes[n], lod, b.focalPixels) : std::numeric_limits<double>::infinity();
+        if (now > prepared * (1.0 + 1e-9)) stale.push_back(n);
+    }
+    streamer_->refresh(stale);
 }
 
 } // namespace citylod

@@ -115,6 +115,15 @@ struct LodSelection {
 double projectedDiameterPixels(double radius, double distance, double fovyRadians, double viewportHeight);
 // 3D Tiles screen-space error in pixels of geometric error e at distance d.
 double screenSpaceError(double geometricError, double distance, double fovyRadians, double viewportHeight);
+// The most screen pixels per metre of surface at which the selector draws `node` unless it is a fallback
+// (a parent kept while its children stream): a replace-refined inner node is refined once its metric
+// passes the threshold (with hysteresis), so its projected diameter D stays below tau (1 + h) (pixel
+// metric) or its pixels per metre at the centre below T (1 + h) / e (SSE metric). focalPixels:
+// H / (2 tan(fovy / 2)) of the view. The sphere's near side sits at depth d - r with d = 2 r f / D, so the
+// bound is D / (2 r) * d / (d - r). Infinity for leaves, additive nodes, nodes without radius or error,
+// and nodes that may come near the whole view (d - r < d / 4). Streaming leaves out the texture levels
+// so small a node never samples (TextureLevels.h).
+double maxPixelsPerMetre(const LodNode& node, const LodOptions& options, double focalPixels);
 // d of rule 2 for a sphere (centre, radius).
 double viewDistance(const ViewState& view, const glm::dvec3& center, double radius, DistanceMode mode);
 

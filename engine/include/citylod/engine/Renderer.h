@@ -12,6 +12,7 @@
 #include "citylod/engine/Platform.h"
 #include "citylod/engine/Section.h"
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -83,6 +84,8 @@ public:
     PreparedModel& operator=(PreparedModel&&) noexcept;
     // GPU bytes the upload will occupy (vertex and index buffers, textures with mip chains).
     std::size_t gpuBytes() const;
+    // Leading texture levels left out by prepare()'s maxPixelsPerMetre, summed over the textures.
+    std::size_t trimmedTextureLevels() const;
 
     struct Impl;
     Impl& impl() { return *impl_; }
@@ -101,8 +104,13 @@ public:
 
     // Uploads a scene. Materials whose texture is empty draw flat (the reader already warned).
     GpuModel upload(const Scene& scene) const;
-    // The CPU half of upload(scene): any thread, no GL context needed.
-    static PreparedModel prepare(const Scene& scene);
+    // The CPU half of upload(scene): any thread, no GL context needed. Triangles that sample their texture
+    // at one point (isPointUvTriangle) are drawn with that colour as a vertex colour. maxPixelsPerMetre:
+    // the most screen pixels per metre of surface the model will be drawn at (LodSelector's
+    // maxPixelsPerMetre; infinity when unbounded); each texture then leaves out the leading levels so
+    // small a model never samples (unneededMipLevels, TextureLevels.h), so streaming copies and keeps
+    // only what can be seen.
+    static PreparedModel prepare(const Scene& scene, double maxPixelsPerMetre = std::numeric_limits<double>::infinity());
     // The GL half: creates buffers and textures from a prepared scene (GL thread).
     GpuModel upload(PreparedModel&& prepared) const;
 
@@ -132,6 +140,9 @@ public:
     bool readDepth(std::vector<float>& out);
     glm::dmat4 clipFromWorld() const;
     Extent frameExtent() const;  // of the current frame (beginFrame's extent)
+    // Anisotropic filtering of uploaded textures (1: none). It samples finer levels than isotropic
+    // filtering, by up to this factor in texels per pixel, so texture trimming widens its bound by it.
+    float maxAnisotropy() const;
     FrameStats endFrame();
     // Waits for the GPU to finish and returns the GPU time of every frame still in flight, newest last.
     std::optional<double> finishAndCollectGpuTime();

@@ -14,6 +14,11 @@
 //  - LRU eviction under byteBudget: after request(), resident tiles not drawn this frame are released,
 //    least recently drawn first, until the resident bytes fit the budget. A drawn tile is never evicted, so
 //    residentBytes() <= byteBudget unless the tiles drawn this frame alone exceed it (then only they stay).
+//  - refresh() re-decodes resident nodes in place, when what prepare() makes depends on settings that
+//    changed (TilesetView: texture levels trimmed for a smaller threshold). A refreshing node stays
+//    Resident and drawn with its old content until the new one is uploaded over it; refreshes run after
+//    the queued loads, share the upload budget, never count as loads in flight, and one whose node was
+//    evicted meanwhile is dropped. A refresh that fails keeps the old content (logged).
 //  - A decoder or uploader error marks the node Failed, is logged once (spdlog warning naming the file and
 //    the reason) and kept in failures(); the selector never requests a Failed node, so its parent stays
 //    drawn and frames go on.
@@ -88,7 +93,9 @@ struct StreamStats {
     std::uint32_t loadsInFlight = 0; // decoding or decoded and waiting for upload
     std::uint32_t uploadedThisFrame = 0;
     double uploadMsThisFrame = 0.0;
+    std::uint32_t refreshing = 0;    // refreshes queued, decoding or waiting for upload
     std::uint64_t uploadedTotal = 0, evictedTotal = 0, cancelledTotal = 0, failedTotal = 0;
+    std::uint64_t refreshedTotal = 0;
 };
 
 class TileStreamer {
@@ -106,10 +113,13 @@ public:
     // evicts to the byte budget, never touching a drawn node.
     void request(std::span<const LoadRequest> loads, std::span<const std::uint32_t> drawn);
 
+    // Queues a re-decode of each Resident node not already refreshing (others are ignored); see the top.
+    void refresh(std::span<const std::uint32_t> nodes);
+
     std::span<const TileState> residency() const { return residency_; }
     std::uint32_t loadsInFlight() const { return stats_.loadsInFlight; }
-    // Nothing queued, decoding or waiting for upload.
-    bool idle() const { return stats_.queued == 0 && stats_.loadsInFlight == 0; }
+    // Nothing queued, decoding or waiting for upload, refreshes included.
+    bool idle() const { return stats_.queued == 0 && stats_.loadsInFlight == 0 && stats_.refreshing == 0; }
     const StreamStats& stats() const { return stats_; }
     std::size_t nodeBytes(std::uint32_t node) const { return bytes_[node]; }
     // One message per failed node, in the order they failed.
@@ -123,7 +133,10 @@ private:
         std::uint32_t node;
         Result<Scene> scene;
         std::unique_ptr<PreparedTile> prepared;  // when set, the scene was released on the worker
+        bool refresh = false;                    // a refresh() of a resident node
     };
+    void uploadDecoded(Decoded& d);
+    void countInFlightLocked();
     void workerLoop(std::stop_token stop);
     void evict();
     void markStartedLocked();
@@ -155,6 +168,9 @@ private:
     std::vector<Decoded> doneScratch_;
     std::deque<Decoded> pendingUpload_;        // render thread only: decoded, not yet uploaded
     std::uint32_t decoding_ = 0;
+    std::deque<std::uint32_t> refreshQueue_;   // after queue_; entries whose refreshFlag_ is 0 were cancelled
+    std::vector<std::uint8_t> refreshFlag_;    // 1 queued for refresh, 2 a worker refreshes it
+    std::uint32_t refreshQueued_ = 0, refreshDecoding_ = 0;
 
     std::vector<std::jthread> workers_;  // last member: started after everything above exists
 };

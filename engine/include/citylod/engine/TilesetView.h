@@ -22,6 +22,12 @@
 //   4. TileStreamer::beginFrame  - finished decodes are uploaded within the time budget (render thread),
 //      after the frame's draws went to the rasterizer, so on llvmpipe the copies overlap its raster
 //      threads; they are drawn from the next frame on. settled() still describes the selection drawn.
+// Texture levels by screen need (TextureLevels.h): a replace-refined inner node is never drawn larger
+// than the threshold allows (maxPixelsPerMetre in LodSelector.h), so workers prepare it without the
+// atlas levels it cannot show. When the bound grows (a larger threshold, a taller viewport, a narrower
+// field of view, another metric), resident tiles trimmed for less are refreshed in place
+// (TileStreamer::refresh): drawn as they were until the fuller copy arrives. CITYLOD_TEXTURE_TRIM=0 (or
+// TilesetViewOptions::trimTextures = false) keeps every level, to compare the two.
 // The same object serves the viewer (citylod view) and headless rendering (citylod render), so both show
 // the same cut for the same camera and residency. All calls are for the GL thread; the view must be
 // destroyed there too (it frees GPU resources), and before the Renderer it was opened with.
@@ -62,6 +68,7 @@ struct TilesetViewOptions {
     DebugView debug = DebugView::None;
     float levelTintStrength = 0.7f;  // share of the albedo the level colour replaces (DebugView::Level)
     bool occlusionCulling = true;    // two-pass depth occlusion culling (see the top of this file)
+    bool trimTextures = true;        // texture levels by screen need (see the top of this file)
 };
 
 constexpr int kStatLevels = 16;  // nodesPerLevel entries; deeper levels count in the last one
@@ -77,6 +84,7 @@ struct TilesetFrameStats {
     std::uint32_t residentTiles = 0;
     std::uint32_t loadsInFlight = 0;  // decoding or waiting for upload
     std::uint32_t queued = 0;
+    std::uint32_t refreshing = 0;     // resident tiles re-prepared for a larger texture bound
     std::uint32_t loadCandidates = 0; // nodes the selector still wanted loaded this frame
     std::uint64_t failedTiles = 0;
     bool settled = false;             // see TilesetView::settled
@@ -125,6 +133,10 @@ private:
     std::uint64_t drawLeaves(std::uint32_t node, std::span<const std::uint32_t> leaves);  // triangles drawn
     // The leaves seen last frame (seen = true) or the others; the whole tile where it has no draw runs.
     std::uint64_t drawSeenLastFrame(std::uint32_t node, bool seen);
+    // Texture levels by screen need: publishes the bound the workers trim for and refreshes resident
+    // tiles trimmed for a smaller one (all of them when it grew, else those uploaded this frame).
+    void updateTextureBound(const ViewState& view);
+    void refreshUndertrimmed(std::span<const std::uint32_t> nodes);
 
     TilesetViewOptions options_;
     Renderer* renderer_ = nullptr;
@@ -144,6 +156,7 @@ private:
     std::vector<std::uint32_t> allLeavesFrame_;  // per node: the last frame all its leaves were marked visible
     std::vector<std::vector<std::uint32_t>> leafFrame_;  // per node, per tree node: a leaf's last visible frame
     std::vector<std::uint32_t> leafScratch_, newLeaves_;
+    std::vector<std::uint32_t> refreshScratch_;
     std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
     static constexpr int kOcclusionRestFrames = 15;  // one-pass frames after a probe that hid < 10 %
