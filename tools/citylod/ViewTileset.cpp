@@ -282,6 +282,8 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         ImGui::Text("resident %.1f MiB in %u tiles", double(st.residentBytes) / 1048576.0, st.residentTiles);
         ImGui::Text("loads in flight %u, queued %u, wanted %u, failed %llu", st.loadsInFlight, st.queued,
                     st.loadCandidates, static_cast<unsigned long long>(st.failedTiles));
+        if (st.refreshing > 0)  // tiles trimmed for a smaller tau getting their finer texture levels
+            ImGui::Text("refreshing %u tiles for the larger tau", st.refreshing);
         ImGui::Separator();
         if (ImGui::Button("screenshot (P)")) screenshotRequested = true;
         ImGui::SameLine();

@@ -165,7 +165,7 @@ int settle(TilesetView& view, Platform& p, const Camera& camera, const RenderSet
         p.present();
         ++frames;
         if (view.settled()) return frames;
-        if (view.stats().loadsInFlight > 0 || view.stats().queued > 0)
+        if (view.stats().loadsInFlight > 0 || view.stats().queued > 0 || view.stats().refreshing > 0)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));  // workers are decoding
     } while (msSince(start) < timeoutSeconds * 1000.0);
     spdlog::warn("selection not complete after {:.0f} s ({} loads in flight); drawing what is resident",
