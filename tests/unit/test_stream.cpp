@@ -232,14 +232,17 @@ TEST(TileStreamer, UploadsRespectTheTimeBudget) {
     }
     // Keep asking for what is not resident yet: a request set without them would cancel the queued ones
     // (on a slow run, e.g. under ASan, not all eight are decoded when the first upload happens).
+    // Bounded by time, not frames: a frame loop that never sleeps can run out of frames while the workers
+    // are still waiting for a core (an ASan build beside other tests once ended with 7 of 8 uploaded).
     int frames = 1;
-    while (!s.idle() && frames < 10000) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!s.idle() && std::chrono::steady_clock::now() < deadline) {
         std::vector<LoadRequest> still;
         for (const LoadRequest& r : loads)
             if (s.residency()[r.node] == TileState::Unloaded) still.push_back(r);
         s.request(still, {});
         s.beginFrame();
-        if (!still.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
         EXPECT_LE(s.stats().uploadedThisFrame, 1u);
         ++frames;
     }
