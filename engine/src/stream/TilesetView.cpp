@@ -101,8 +101,10 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
     assignLevels(v->tree_, v->lod_);
     v->selector_ = std::make_unique<LodSelector>(v->lod_, options.lod);
     v->store_ = std::unique_ptr<Store>(new Store{GpuTileStore(renderer, v->tree_.nodes.size()), {}, {}});
-    if (const char* env = std::getenv("CITYLOD_TEXTURE_TRIM"); env && std::string_view(env) == "0")
-        v->options_.trimTextures = false;  // side-by-side timing without trimming, from one build
+    // CITYLOD_TEXTURE_TRIM=0: side-by-side timing without trimming, from one build.
+    const char* trimEnv = std::getenv("CITYLOD_TEXTURE_TRIM");
+    v->trimDisabledByEnv_ = trimEnv && std::string_view(trimEnv) == "0";
+    if (v->trimDisabledByEnv_) v->options_.trimTextures = false;
     v->store_->gpu.pixelDensityBound = [store = v->store_.get(), lod = &v->lod_](std::uint32_t n) {
         TextureBound b;
         {
@@ -121,10 +123,8 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
 TilesetView::~TilesetView() = default;
 
 void TilesetView::setOptions(const TilesetViewOptions& options) {
-    const bool trim = options_.trimTextures;
     options_ = options;
-    if (const char* env = std::getenv("CITYLOD_TEXTURE_TRIM"); env && std::string_view(env) == "0")
-        options_.trimTextures = trim;
+    if (trimDisabledByEnv_) options_.trimTextures = false;
     selector_->setOptions(options.lod);
     streamer_->setOptions(options.stream);
 }
@@ -401,7 +401,8 @@ void TilesetView::refreshUndertrimmed(std::span<const std::uint32_t> nodes) {
         b = store_->bound;
     }
     const LodOptions lod = b.lod();
-    std::vector<std::uint32_t> stale;
+    std::vector<std::uint32_t>& stale = staleScratch_;
+    stale.clear();
     for (std::uint32_t n : nodes) {
         if (n >= lod_.nodes.size()) continue;
         const double prepared = store_->gpu.preparedBound(n);

@@ -156,12 +156,13 @@ private:
     std::vector<std::uint32_t> allLeavesFrame_;  // per node: the last frame all its leaves were marked visible
     std::vector<std::vector<std::uint32_t>> leafFrame_;  // per node, per tree node: a leaf's last visible frame
     std::vector<std::uint32_t> leafScratch_, newLeaves_;
-    std::vector<std::uint32_t> refreshScratch_;
+    std::vector<std::uint32_t> refreshScratch_, staleScratch_;
     std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
     static constexpr int kOcclusionRestFrames = 15;  // one-pass frames after a probe that hid < 10 %
     int occlusionRestFrames_ = 0;
     bool capErrorLogged_ = false;
+    bool trimDisabledByEnv_ = false;  // CITYLOD_TEXTURE_TRIM=0 (read once, in open)
 };
 
 // Reads the tileset (a tileset.json or a folder with one).
