@@ -72,6 +72,7 @@ add_library(citylod_engine
   src/lod/LodSelector.cpp
   src/lod/OcclusionBuffer.cpp
   src/lod/OccludeeTree.cpp
+  src/lod/FacingClasses.cpp
   src/render/CameraPath.cpp
   src/render/TileRenderer.cpp
   src/stream/TileStreamer.cpp

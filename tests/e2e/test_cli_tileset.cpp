@@ -101,8 +101,8 @@ TEST(CliTileset, PathThenImageSequence) {
         std::snprintf(name, sizeof name, "frame_%05d.png", i);
         EXPECT_TRUE(fs::exists(frames / name)) << name;
     }
-    // The frame log: a header and one row per frame, frame numbers in order, 17 columns each (the last
-    // four: occluded nodes and triangles, read-back and box-test ms).
+    // The frame log: a header and one row per frame, frame numbers in order, 19 columns each (then
+    // occluded nodes and triangles, read-back and box-test ms, triangles left out as facing away, index runs).
     auto csv = readFileBytes(log);
     ASSERT_TRUE(csv.ok());
     const auto rows = lines(std::string(csv->begin(), csv->end()));
@@ -110,7 +110,7 @@ TEST(CliTileset, PathThenImageSequence) {
     EXPECT_EQ(rows[0].rfind("frame,path_s,wall_ms,", 0), 0u) << rows[0];
     for (int i = 1; i < 5; ++i) {
         EXPECT_EQ(rows[std::size_t(i)].rfind(std::to_string(i - 1) + ",", 0), 0u) << rows[std::size_t(i)];
-        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 16) << rows[std::size_t(i)];
+        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 18) << rows[std::size_t(i)];
     }
 }
 

@@ -160,15 +160,21 @@ TEST(PreparedModel, PointUvTrianglesGetAVertexColourAndUnneededLevelsGo) {
     const PreparedModel untrimmed = Renderer::prepare(s);
     const PreparedPrimitive& g = untrimmed.impl().primitives.at(0);
     ASSERT_EQ(g.interleaved.size(), 6 * kPreparedVertexFloats) << "vertex 2 is copied for triangle B";
+    // prepare() sorts triangles and renumbers vertices by first use, so find A and B by their corners.
     const auto flat = [&](std::size_t v) { return g.interleaved[v * kPreparedVertexFloats + 10]; };
+    const auto x = [&](std::size_t v) { return g.interleaved[v * kPreparedVertexFloats + 0]; };
     const float kRed = float(255 << 16);
-    EXPECT_EQ(flat(0), -1.0f);
-    EXPECT_EQ(flat(2), -1.0f) << "triangle A's vertex samples the texture";
-    EXPECT_EQ(flat(3), kRed);
-    EXPECT_EQ(flat(4), kRed);
-    EXPECT_EQ(flat(5), kRed);
-    EXPECT_EQ(g.indices[2], 2u);
-    EXPECT_EQ(g.indices[3], 5u) << "triangle B uses the copy";
+    ASSERT_EQ(g.indices.size(), 6u);
+    const std::size_t a = x(g.indices[0]) + x(g.indices[1]) + x(g.indices[2]) == 2.0f ? 0 : 3, b = 3 - a;  // A: x 0+2+0
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(flat(g.indices[b + k]), kRed) << "triangle B's corner " << k;
+    for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = g.indices[a + k];
+        if (x(v) == 0.0f && g.interleaved[v * kPreparedVertexFloats + 1] == 2.0f)
+            EXPECT_EQ(flat(v), -1.0f) << "triangle A's copy of vertex 2 samples the texture";
+        else
+            EXPECT_EQ(flat(v), -1.0f);
+        for (int j = 0; j < 3; ++j) EXPECT_NE(v, g.indices[b + j]) << "triangle B uses the copy";
+    }
     EXPECT_EQ(untrimmed.trimmedTextureLevels(), 0u);
     EXPECT_EQ(untrimmed.impl().textures.at(0).size(), 7u);  // 64 .. 1
     const PreparedModel trimmed = Renderer::prepare(s, 0.5);

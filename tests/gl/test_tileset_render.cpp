@@ -287,9 +287,10 @@ TEST(TilesetRender, OcclusionCullingHidesTilesBehindAWallAndKeepsTheImage) {
     EXPECT_LT(culled.stats.render.triangles, plain.stats.render.triangles);
     EXPECT_EQ(culled.stats.drawnNodes, plain.stats.drawnNodes) << "culling must not change the selection";
 
-    // Every triangle of the selection is either drawn once or counted as hidden (a leaf drawn in both
-    // passes, or one dropped without being counted, would break this).
-    EXPECT_EQ(culled.stats.render.triangles + culled.stats.occludedTriangles, plain.stats.render.triangles);
+    // Every triangle of the selection is either drawn once, left out as facing away, or counted as
+    // hidden (a leaf drawn in both passes, or one dropped without being counted, would break this).
+    EXPECT_EQ(culled.stats.render.triangles + culled.stats.render.backFacingTriangles + culled.stats.occludedTriangles,
+              plain.stats.render.triangles + plain.stats.render.backFacingTriangles);
 
     // From above (the level test's camera) nothing is hidden: every drawn node keeps pixels.
     const Rendered high = renderSettled(dir, on, blockCamera());
@@ -323,9 +324,46 @@ TEST(TilesetRender, OcclusionCullingDrawsOnlyTheSeenPartsOfATile) {
     EXPECT_EQ(culled.stats.occludedNodes, 0u) << "the front building is seen";
     EXPECT_LT(culled.stats.render.triangles, plain.stats.render.triangles);
     EXPECT_GT(culled.stats.occludedTriangles, 0u);
-    EXPECT_EQ(culled.stats.render.triangles + culled.stats.occludedTriangles, plain.stats.render.triangles);
+    EXPECT_EQ(culled.stats.render.triangles + culled.stats.render.backFacingTriangles + culled.stats.occludedTriangles,
+              plain.stats.render.triangles + plain.stats.render.backFacingTriangles);
     const ImageComparison cmp = compareImages(culled.image, plain.image, ImageTolerance{8, 0.0005, 0.2, 256});
     EXPECT_TRUE(cmp.passed) << cmp.summary();
+}
+
+TEST(TilesetRender, BackFacingClassesLeftOutKeepTheImage) {
+    // The sixteen buildings in one tile (192 triangles: boxes with floors), seen obliquely from above:
+    // every floor and the walls turned away face away from the eye. Leaving out the facing classes that
+    // provably face away (FacingClasses.h) must leave the image as back-face culling alone draws it, hand
+    // GL fewer triangles, and account for every triangle of the tile (drawn or left out).
+    CITYLOD_REQUIRE_GL();
+    const auto dir = std::filesystem::path(testOutputDir()) / "tileset-facing";
+    std::filesystem::remove_all(dir);
+    TestTilesetOptions rootBuildings;
+    rootBuildings.rootHoldsBuildings = true;
+    auto ts = writeTestTileset(dir, rootBuildings);
+    ASSERT_TRUE(ts.ok()) << ts.error().message;
+    TilesetViewOptions view;
+    view.lod.pixelThreshold = 1e9;  // the root only
+    view.occlusionCulling = false;
+    RenderSettings skip = greySky(), keep = greySky();
+    keep.skipBackFacingClasses = false;
+    const Rendered cut = renderSettled(dir, view, blockCamera(), skip), whole = renderSettled(dir, view, blockCamera(), keep);
+    ASSERT_TRUE(cut.settled && whole.settled);
+    ASSERT_EQ(cut.stats.drawnNodes, 1u);
+    EXPECT_EQ(whole.stats.render.backFacingTriangles, 0u);
+    EXPECT_EQ(whole.stats.render.triangles, 192u);
+    // At least the sixteen floors (two triangles each) go; at most the half of the faces turned away.
+    EXPECT_GE(cut.stats.render.backFacingTriangles, 32u);
+    EXPECT_LE(cut.stats.render.backFacingTriangles, 96u);
+    EXPECT_EQ(cut.stats.render.triangles + cut.stats.render.backFacingTriangles, whole.stats.render.triangles);
+    const ImageComparison cmp = compareImages(cut.image, whole.image, ImageTolerance{8, 0.0005, 0.2, 256});
+    EXPECT_TRUE(cmp.passed) << cmp.summary();
+    // Without back-face culling nothing may be left out (the back faces are drawn).
+    RenderSettings twoSided = greySky();
+    twoSided.cullBackFaces = false;
+    const Rendered all = renderSettled(dir, view, blockCamera(), twoSided);
+    EXPECT_EQ(all.stats.render.backFacingTriangles, 0u);
+    EXPECT_EQ(all.stats.render.triangles, 192u);
 }
 
 namespace {

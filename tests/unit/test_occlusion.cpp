@@ -182,11 +182,14 @@ TEST(OccludeeTree, SortedIndicesMakeEveryNodeOneRunAndKeepEachTriangle) {
     ASSERT_TRUE(tree.hasRuns());
     ASSERT_EQ(tree.leafOrder.size(), 4u);
     EXPECT_EQ(tree.primitives, 1u);
-    EXPECT_EQ(tree.nodeRuns(0)[0].first, 0u);
-    EXPECT_EQ(tree.nodeRuns(0)[0].count, 12u);
+    // All four face the same way (one facing class), so every node has one run.
+    ASSERT_EQ(tree.primitiveRuns(0, 0).size(), 1u);
+    EXPECT_EQ(tree.primitiveRuns(0, 0)[0].first, 0u);
+    EXPECT_EQ(tree.primitiveRuns(0, 0)[0].count, 12u);
     EXPECT_EQ(tree.nodeTriangles(0), 4u);
     for (std::uint32_t leaf : tree.leafOrder) {
-        const IndexRun r = tree.nodeRuns(leaf)[0];
+        ASSERT_EQ(tree.primitiveRuns(leaf, 0).size(), 1u) << "leaf " << leaf;
+        const IndexRun r = tree.primitiveRuns(leaf, 0)[0];
         ASSERT_EQ(r.count, 3u) << "leaf " << leaf;
         const glm::vec3 corner = p.positions[indices[r.first]];
         const Box3& b = tree.boxes[leaf];
@@ -236,7 +239,8 @@ TEST(OccludeeTree, VisibleLeavesAreThoseNotBehindTheWall) {
     std::vector<std::uint32_t> leaves;
     visibleLeaves(leftWall, tree, leaves);
     ASSERT_EQ(leaves.size(), 1u);
-    const IndexRun r = tree.nodeRuns(leaves[0])[0];
+    ASSERT_EQ(tree.primitiveRuns(leaves[0], 0).size(), 1u);
+    const IndexRun r = tree.primitiveRuns(leaves[0], 0)[0];
     ASSERT_EQ(r.count, 3u);
     EXPECT_GT(p.positions[indices[r.first]].x, 0.0f) << "the open triangle";
     leaves.clear();

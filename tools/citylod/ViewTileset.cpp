@@ -266,7 +266,10 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         ImGui::Text("frame %.1f ms (%.0f FPS), CPU %.2f ms, select %.2f ms, upload %.2f ms", dt * 1000.0,
                     dt > 0 ? 1.0 / dt : 0.0, st.frameCpuMs, st.selectMs, st.uploadMs);
         if (st.render.gpuMs) ImGui::Text("GPU %.2f ms (timer query)", *st.render.gpuMs);
-        ImGui::Text("%zu triangles, %zu draws, %u nodes", st.render.triangles, st.render.draws, st.drawnNodes);
+        ImGui::Text("%zu triangles, %zu draws, %u nodes", st.render.triangles + st.render.backFacingTriangles,
+                    st.render.draws, st.drawnNodes);
+        if (st.render.backFacingTriangles > 0)
+            ImGui::Text("facing away: %zu of them left out before drawing", st.render.backFacingTriangles);
         if (options.occlusionCulling)
             ImGui::Text("occluded: %u nodes, %llu triangles (read-back %.2f ms, tests %.2f ms)", st.occludedNodes,
                         static_cast<unsigned long long>(st.occludedTriangles), st.occlusionMs, st.occlusionTestMs);

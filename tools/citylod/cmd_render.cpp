@@ -181,9 +181,13 @@ void printTilesetFrame(const TilesetFrameStats& s) {
         std::printf("%slevel %d: %u", first ? "" : ", ", l, s.nodesPerLevel[std::size_t(l)]);
         first = false;
     }
-    std::printf("), %zu triangles, %zu draws, resident %.2f MiB in %u tiles, %u loads in flight, %llu failed\n",
-                s.render.triangles, s.render.draws, double(s.residentBytes) / (1024.0 * 1024.0), s.residentTiles,
+    std::printf("), %zu triangles, %zu draws (%zu index runs), resident %.2f MiB in %u tiles, %u loads in flight, %llu failed\n",
+                s.render.triangles + s.render.backFacingTriangles, s.render.draws, s.render.runs,
+                double(s.residentBytes) / (1024.0 * 1024.0), s.residentTiles,
                 s.loadsInFlight, static_cast<unsigned long long>(s.failedTiles));
+    if (s.render.backFacingTriangles > 0)
+        std::printf("facing away: %zu of those triangles left out before drawing (whole facing classes behind the eye), %zu handed to GL\n",
+                    s.render.backFacingTriangles, s.render.triangles);
     if (s.occludedNodes > 0 || s.occlusionMs > 0.0)
         std::printf("occlusion culling: %u of the %u nodes hidden (%llu triangles not drawn); depth read-back %.2f ms, box tests %.2f ms\n",
                     s.occludedNodes, s.drawnNodes, static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs,
@@ -244,7 +248,7 @@ Result<void> runTileset(const RenderOptions& o) {
             if (!log) return makeError(ErrorCode::Io, o.frameLog + ": cannot write the frame log");
             std::fprintf(log, "frame,path_s,wall_ms,frame_cpu_ms,select_ms,upload_ms,triangles,draws,nodes,"
                               "resident_mib,loads_in_flight,queued,max_level,occluded_nodes,occluded_triangles,"
-                              "readback_ms,occlusion_test_ms\n");
+                              "readback_ms,occlusion_test_ms,facing_away_triangles,index_runs\n");
         }
         struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
         // --realtime: each frame shows the camera where the path has it after the wall-clock time elapsed
@@ -286,11 +290,13 @@ Result<void> runTileset(const RenderOptions& o) {
                 int maxLevel = 0;
                 for (int l = 0; l < kStatLevels; ++l)
                     if (s.nodesPerLevel[std::size_t(l)]) maxLevel = l;
-                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f\n", f,
+                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f,%zu,%zu\n", f,
                              t - cameraPath->startTime(), wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs,
-                             s.render.triangles, s.render.draws, s.drawnNodes, double(s.residentBytes) / (1024.0 * 1024.0),
+                             s.render.triangles + s.render.backFacingTriangles, s.render.draws, s.drawnNodes,
+                             double(s.residentBytes) / (1024.0 * 1024.0),
                              s.loadsInFlight, s.queued, maxLevel, s.occludedNodes,
-                             static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs, s.occlusionTestMs);
+                             static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs, s.occlusionTestMs,
+                             s.render.backFacingTriangles, s.render.runs);
                 std::fflush(log);
             }
             if (o.noImages) continue;
@@ -412,7 +418,10 @@ Result<void> run(const RenderOptions& o) {
     const TimingSummary ws = summarize(wall);
     const TimingSummary gs = summarize(gpu);
     std::printf("%s: %zu triangles, %zu draws, %dx%d, prepare %.1f ms (CPU), upload %.1f ms (GL)\n", o.model.c_str(),
-                last.triangles, last.draws, o.width, o.height, prepareMs, uploadMs);
+                last.triangles + last.backFacingTriangles, last.draws, o.width, o.height, prepareMs, uploadMs);
+    if (last.backFacingTriangles > 0)
+        std::printf("facing away: %zu of those triangles left out before drawing, %zu handed to GL\n", last.backFacingTriangles,
+                    last.triangles);
     std::printf("frame time over %zu frames: mean %.2f ms, median %.2f ms, p95 %.2f ms, min %.2f ms, max %.2f ms"
                 " (%.1f FPS median)\n",
                 ws.count, ws.mean, ws.median, ws.p95, ws.min, ws.max, ws.median > 0 ? 1000.0 / ws.median : 0.0);
@@ -458,7 +467,7 @@ Command registerRender(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--frame-log", o->frameLog,
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
-                    "nodes, resident MiB, loads in flight), flushed per frame");
+                    "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs), flushed per frame");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
         ->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_option("--section", o->sections,

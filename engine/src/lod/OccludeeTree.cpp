@@ -140,42 +140,96 @@ OccludeeTree occludeeTreeSortingIndices(std::span<const OccludeeMesh> meshes, co
         for (std::uint32_t k = tree.childCount[i]; k-- > 0;) stack.push_back(tree.firstChild[i] + k);
     }
     const std::size_t leafCount = tree.leafOrder.size();
+    const std::size_t K = kFacingClasses;
     tree.primitives = std::uint32_t(meshes.size());
-    tree.runs.assign(nodes * meshes.size(), IndexRun{});
+    tree.classes = std::uint32_t(K);
+    tree.runs.assign(nodes * meshes.size() * K, IndexRun{});
+    tree.facing.assign(meshes.size() * K, FacingBounds{});
+    const auto runAt = [&](std::size_t node, std::size_t mi, std::size_t c) -> IndexRun& {
+        return tree.runs[(node * meshes.size() + mi) * K + c];
+    };
     for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
-        std::vector<std::uint32_t>& indices = *meshes[mi].indices;
+        const OccludeeMesh& mesh = meshes[mi];
+        std::vector<std::uint32_t>& indices = *mesh.indices;
         const std::vector<std::uint32_t>& leaf = leafOf[mi];
-        // Counting sort of the triangles by leaf rank; triangles without a leaf go last (bucket leafCount).
-        std::vector<std::uint32_t> start(leafCount + 2, 0);
-        for (std::uint32_t l : leaf) ++start[(l == kNoColumn ? leafCount : rankOf[l]) + 1];
+        // Bucket of each triangle: class-major, leaf rank minor; triangles without a leaf go last.
+        const std::size_t lastBucket = K * leafCount;
+        std::vector<std::uint32_t> bucket(leaf.size());
+        std::vector<FacingBoundsBuilder> builders(K);
+        std::vector<bool> unprovable(K, false);
+        const auto corner = [&](std::size_t t, int k) { return mesh.origin + glm::dvec3(mesh.positions[indices[3 * t + std::size_t(k)]]); };
+        for (std::size_t t = 0; t < leaf.size(); ++t) {
+            if (leaf[t] == kNoColumn) {
+                bucket[t] = std::uint32_t(lastBucket);
+                continue;
+            }
+            // A leaf means some corner is valid; a triangle with an invalid corner draws nothing useful,
+            // so it joins class 0 without bounds (it cannot be proven either way, and need not be).
+            const bool valid = indices[3 * t] < mesh.positions.size() && indices[3 * t + 1] < mesh.positions.size() &&
+                               indices[3 * t + 2] < mesh.positions.size();
+            std::uint32_t c = 0;
+            if (valid) {
+                const glm::dvec3 a = corner(t, 0), b = corner(t, 1), d = corner(t, 2);
+                c = facingClassOf(glm::cross(b - a, d - a));
+                builders[c].addAxis(a, b, d);
+            } else {
+                unprovable[0] = true;
+            }
+            bucket[t] = std::uint32_t(c * leafCount + rankOf[leaf[t]]);
+        }
+        for (std::size_t t = 0; t < leaf.size(); ++t) {
+            if (bucket[t] == lastBucket) continue;
+            const std::size_t c = bucket[t] / leafCount;
+            const bool valid = indices[3 * t] < mesh.positions.size() && indices[3 * t + 1] < mesh.positions.size() &&
+                               indices[3 * t + 2] < mesh.positions.size();
+            if (valid) builders[c].addSpread(corner(t, 0), corner(t, 1), corner(t, 2));
+        }
+        for (std::size_t c = 0; c < K; ++c) {
+            tree.facing[mi * K + c] = builders[c].bounds();
+            if (unprovable[c]) tree.facing[mi * K + c].sinSpread = 2.0;
+        }
+        // Counting sort of the triangles by bucket.
+        std::vector<std::uint32_t> start(lastBucket + 2, 0);
+        for (std::uint32_t b : bucket) ++start[b + 1];
         for (std::size_t r = 1; r < start.size(); ++r) start[r] += start[r - 1];
         std::vector<std::uint32_t> sorted(indices.size());
         std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
         for (std::size_t t = 0; t < leaf.size(); ++t) {
-            const std::size_t r = leaf[t] == kNoColumn ? leafCount : rankOf[leaf[t]];
-            const std::size_t to = 3 * std::size_t(next[r]++);
+            const std::size_t to = 3 * std::size_t(next[bucket[t]]++);
             std::copy_n(indices.begin() + std::ptrdiff_t(3 * t), 3, sorted.begin() + std::ptrdiff_t(to));
         }
         std::copy(indices.begin() + std::ptrdiff_t(3 * leaf.size()), indices.end(), sorted.begin() + std::ptrdiff_t(3 * leaf.size()));
         indices = std::move(sorted);
-        for (std::size_t r = 0; r < leafCount; ++r)
-            tree.runs[std::size_t(tree.leafOrder[r]) * meshes.size() + mi] = {3 * start[r], 3 * (start[r + 1] - start[r])};
+        for (std::size_t c = 0; c < K; ++c)
+            for (std::size_t r = 0; r < leafCount; ++r) {
+                const std::size_t b = c * leafCount + r;
+                runAt(tree.leafOrder[r], mi, c) = {3 * start[b], 3 * (start[b + 1] - start[b])};
+            }
     }
     // Inner nodes, children before parents (they come after them breadth first): the span of the children.
     for (std::size_t i = nodes; i-- > 0;) {
         if (tree.childCount[i] == 0) continue;
-        for (std::size_t mi = 0; mi < meshes.size(); ++mi) {
-            std::uint32_t first = std::numeric_limits<std::uint32_t>::max(), end = 0;
-            for (std::uint32_t k = 0; k < tree.childCount[i]; ++k) {
-                const IndexRun& c = tree.runs[std::size_t(tree.firstChild[i] + k) * meshes.size() + mi];
-                if (c.count == 0) continue;
-                first = std::min(first, c.first);
-                end = std::max(end, c.first + c.count);
+        for (std::size_t mi = 0; mi < meshes.size(); ++mi)
+            for (std::size_t c = 0; c < K; ++c) {
+                std::uint32_t first = std::numeric_limits<std::uint32_t>::max(), end = 0;
+                for (std::uint32_t k = 0; k < tree.childCount[i]; ++k) {
+                    const IndexRun& r = runAt(tree.firstChild[i] + k, mi, c);
+                    if (r.count == 0) continue;
+                    first = std::min(first, r.first);
+                    end = std::max(end, r.first + r.count);
+                }
+                if (end > 0) runAt(i, mi, c) = {first, end - first};
             }
-            if (end > 0) tree.runs[i * meshes.size() + mi] = {first, end - first};
-        }
     }
     return tree;
+}
+
+std::vector<IndexRun> OccludeeTree::primitiveRuns(std::uint32_t node, std::uint32_t p) const {
+    std::vector<IndexRun> out;
+    if (!hasRuns() || p >= primitives) return out;
+    for (std::uint32_t c = 0; c < classes; ++c)
+        if (classRun(node, p, c).count > 0) out.push_back(classRun(node, p, c));
+    return out;
 }
 
 bool treeMayBeVisible(const OcclusionBuffer& buffer, const OccludeeTree& tree) {
@@ -219,12 +273,55 @@ void visibleLeaves(const OcclusionBuffer& buffer, const OccludeeTree& tree, std:
 void appendLeafRuns(const OccludeeTree& tree, std::span<const std::uint32_t> leaves, std::uint32_t p,
                     std::vector<IndexRun>& out) {
     if (p >= tree.primitives) return;
-    for (std::uint32_t leaf : leaves) {
-        const IndexRun& r = tree.runs[std::size_t(leaf) * tree.primitives + p];
-        if (r.count == 0) continue;
-        if (!out.empty() && out.back().first + out.back().count == r.first) out.back().count += r.count;
-        else out.push_back(r);
+    for (std::uint32_t c = 0; c < tree.classes; ++c)
+        for (std::uint32_t leaf : leaves) {
+            const IndexRun& r = tree.classRun(leaf, p, c);
+            if (r.count == 0) continue;
+            if (!out.empty() && out.back().first + out.back().count == r.first) out.back().count += r.count;
+            else out.push_back(r);
+        }
+}
+
+std::size_t cutBackFacingClasses(const OccludeeTree& tree, std::uint32_t p, const glm::dvec3& eye,
+                                 std::span<const IndexRun> runs, std::vector<IndexRun>& out) {
+    out.clear();
+    const auto copyAll = [&] {
+        out.assign(runs.begin(), runs.end());
+        return std::size_t(0);
+    };
+    if (!tree.hasRuns() || p >= tree.primitives || tree.facing.size() < std::size_t(tree.primitives) * tree.classes) return copyAll();
+    // The kept blocks of the whole primitive (the root's class runs), merged where they touch.
+    IndexRun kept[kFacingClasses];
+    std::size_t keptCount = 0;
+    bool anyAway = false;
+    for (std::uint32_t c = 0; c < tree.classes && c < kFacingClasses; ++c) {
+        const IndexRun& block = tree.classRun(0, p, c);
+        if (block.count == 0) continue;
+        if (facesAwayFrom(tree.facing[std::size_t(p) * tree.classes + c], eye)) {
+            anyAway = true;
+            continue;
+        }
+        if (keptCount > 0 && kept[keptCount - 1].first + kept[keptCount - 1].count == block.first) kept[keptCount - 1].count += block.count;
+        else kept[keptCount++] = block;
     }
+    if (!anyAway) return copyAll();
+    // Intersect two ascending lists of disjoint intervals.
+    std::size_t removed = 0, k = 0;
+    for (const IndexRun& r : runs) {
+        std::uint64_t inRun = 0;
+        const std::uint64_t rEnd = std::uint64_t(r.first) + r.count;
+        while (k < keptCount && std::uint64_t(kept[k].first) + kept[k].count <= r.first) ++k;
+        for (std::size_t j = k; j < keptCount && kept[j].first < rEnd; ++j) {
+            const std::uint32_t a = std::max(r.first, kept[j].first);
+            const std::uint32_t b = std::uint32_t(std::min<std::uint64_t>(rEnd, std::uint64_t(kept[j].first) + kept[j].count));
+            if (b <= a) continue;
+            if (!out.empty() && out.back().first + out.back().count == a) out.back().count += b - a;
+            else out.push_back({a, b - a});
+            inRun += b - a;
+        }
+        removed += r.count - inRun;
+    }
+    return removed;
 }
 
 } // namespace citylod

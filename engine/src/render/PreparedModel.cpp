@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <span>
 
+#include <meshoptimizer.h>
+
 namespace citylod {
 
 PreparedModel::PreparedModel() : impl_(std::make_unique<Impl>()) {}
@@ -115,6 +117,23 @@ glm::u8vec3 sampleLevelZero(const Image& rgba, glm::vec2 uv) {
 }
 
 float packFlatColor(glm::u8vec3 c) { return float((std::uint32_t(c.x) << 16) | (std::uint32_t(c.y) << 8) | c.z); }
+
+// Renumbers a primitive's vertices in order of first use by its index buffer (meshopt_optimizeVertexFetch),
+// dropping unused ones; returns the bytes saved. Left as it is when an index is out of range (the
+// reader rejects such files; this never guesses).
+std::size_t orderVerticesByFirstUse(PreparedPrimitive& g) {
+    const std::size_t vertexCount = g.interleaved.size() / kPreparedVertexFloats;
+    if (vertexCount == 0 || g.indices.empty()) return 0;
+    for (std::uint32_t i : g.indices)
+        if (i >= vertexCount) return 0;
+    std::vector<float> ordered(g.interleaved.size());
+    const std::size_t used = meshopt_optimizeVertexFetch(ordered.data(), g.indices.data(), g.indices.size(), g.interleaved.data(),
+                                                         vertexCount, kPreparedVertexFloats * sizeof(float));
+    ordered.resize(used * kPreparedVertexFloats);
+    const std::size_t saved = (g.interleaved.size() - ordered.size()) * sizeof(float);
+    g.interleaved = std::move(ordered);
+    return saved;
+}
 
 } // namespace
 
@@ -238,6 +257,10 @@ PreparedModel Renderer::prepare(const Scene& scene, double maxPixelsPerMetre) {
         meshes.push_back({sources[i]->origin, positions, &m.primitives[i].indices});
     }
     m.occludees = occludeeTreeSortingIndices(meshes, scene.bounds);
+    // The sort scattered each primitive's triangles over its vertex buffer (class by class, leaf by
+    // leaf); vertices in order of first use again make the vertex fetch stream through memory
+    // (docs/benchmarks.md, session 8: the bird's-eye camera 90 -> 71 ms on llvmpipe).
+    for (PreparedPrimitive& g : m.primitives) m.bytes -= orderVerticesByFirstUse(g);
     return prepared;
 }
 

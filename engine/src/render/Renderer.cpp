@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 
 namespace citylod {
 
@@ -57,6 +58,8 @@ struct Renderer::Impl {
     std::size_t trianglesAtFlush = 0, drawsAtFlush = 0;
     std::vector<GLsizei> runCounts;         // drawRuns scratch
     std::vector<const void*> runOffsets;
+    std::vector<IndexRun> facingRuns;       // drawRuns scratch: runs less the classes facing away
+    bool cutBackFacing = true;              // CITYLOD_FACING_CULL=0 turns it off (timing both in one build)
 };
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
@@ -83,6 +86,7 @@ Result<Renderer> Renderer::create() {
     if (!caps) return caps.error();
     r.impl_->caps = std::move(*caps);
     r.impl_->maxAnisotropy = gl::defaultMaxAnisotropy();
+    if (const char* env = std::getenv("CITYLOD_FACING_CULL")) r.impl_->cutBackFacing = std::string_view(env) != "0";
     if (gl::isSoftwareRenderer()) {
         r.impl_->flushTriangles = 10000;
         r.impl_->flushDraws = 128;
@@ -260,19 +264,34 @@ void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<Index
         if (s.settings.cullBackFaces && !p.doubleSided) glEnable(GL_CULL_FACE);
         else glDisable(GL_CULL_FACE);
         p.vao.bind();
-        if (whole) {
+        // Whole facing classes that face away from the eye would all be culled: leave them out before the
+        // vertex stage (FacingClasses.h; the image is the same).
+        const IndexRun wholeRun{0, std::uint32_t(p.indexCount)};
+        std::span<const IndexRun> runs = whole ? std::span<const IndexRun>(&wholeRun, 1) : std::span<const IndexRun>(runsPerPrimitive[pi]);
+        bool cut = false;
+        if (s.cutBackFacing && s.settings.skipBackFacingClasses && s.settings.cullBackFaces && !p.doubleSided && m.occludees.hasRuns()) {
+            const std::size_t removed = cutBackFacingClasses(m.occludees, std::uint32_t(pi), s.eye, runs, s.facingRuns);
+            if (removed > 0) {
+                cut = true;
+                runs = s.facingRuns;
+                s.stats.backFacingTriangles += removed / 3;
+            }
+        }
+        if (whole && !cut) {
             glDrawElements(GL_TRIANGLES, p.indexCount, GL_UNSIGNED_INT, nullptr);
             s.stats.triangles += std::size_t(p.indexCount) / 3;
+            ++s.stats.runs;
         } else {
             s.runCounts.clear();
             s.runOffsets.clear();
-            for (const IndexRun& r : runsPerPrimitive[pi]) {
+            for (const IndexRun& r : runs) {
                 if (r.count == 0 || std::size_t(r.first) + r.count > std::size_t(p.indexCount)) continue;
                 s.runCounts.push_back(GLsizei(r.count));
                 s.runOffsets.push_back(reinterpret_cast<const void*>(std::uintptr_t(r.first) * sizeof(std::uint32_t)));
                 s.stats.triangles += r.count / 3;
             }
             if (s.runCounts.empty()) continue;
+            s.stats.runs += s.runCounts.size();
             glMultiDrawElements(GL_TRIANGLES, s.runCounts.data(), GL_UNSIGNED_INT, s.runOffsets.data(), GLsizei(s.runCounts.size()));
         }
         ++s.stats.draws;

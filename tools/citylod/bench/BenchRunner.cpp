@@ -25,7 +25,7 @@ FrameRecord record(int frame, double pathTime, double wallMs, const TilesetFrame
     f.wallMs = wallMs;
     f.cpuMs = s.frameCpuMs;
     f.gpuMs = s.render.gpuMs;
-    f.triangles = s.render.triangles;
+    f.triangles = s.render.triangles + s.render.backFacingTriangles;  // the selection's, as the CLI prints them
     f.draws = s.render.draws;
     f.drawnNodes = s.drawnNodes;
     std::size_t levels = 0;
@@ -136,7 +136,7 @@ Result<RunResult> runConfiguration(const BenchSetup& setup, const RunConfig& con
         result.frames.push_back(record(int(i), setup.cameraTimes[i], msSince(t0), s));
         if ((i + 1) % progressEvery == 0)
             spdlog::info("  {}: frame {}/{} ({:.1f} ms, {} triangles)", config.name, i + 1, setup.cameras.size(),
-                         result.frames.back().wallMs, s.render.triangles);
+                         result.frames.back().wallMs, result.frames.back().triangles);
     }
 
     if (captureFidelity) {

@@ -27,6 +27,9 @@ struct RenderSettings {
     float fogDensity = 0.0f;  // per metre; 0 disables fog (exponential-squared falloff)
     bool wireframe = false;
     bool cullBackFaces = true;  // per material: doubleSided materials are never culled
+    // With cullBackFaces: leave out whole facing classes that face away before drawing (FacingClasses.h;
+    // same image, less vertex work). CITYLOD_FACING_CULL=0 in the environment turns it off everywhere.
+    bool skipBackFacingClasses = true;
     bool textures = true;       // false draws every material in its flat colour
     SectionState section;       // section planes clip every draw; caps come from drawSectionCaps
 };
@@ -34,8 +37,10 @@ struct RenderSettings {
 struct FrameStats {
     double cpuMs = 0.0;                // CPU time between beginFrame and endFrame
     std::optional<double> gpuMs;       // GPU time of an earlier frame, when its query has finished
-    std::size_t triangles = 0;
+    std::size_t triangles = 0;            // handed to GL (back-face culling may still discard some)
+    std::size_t backFacingTriangles = 0;  // left out before that: whole facing classes facing away (FacingClasses.h)
     std::size_t draws = 0;
+    std::size_t runs = 0;                 // index runs drawn: glMultiDrawElements entries, a whole draw counts one
     std::size_t sectionCaps = 0;          // planes that drew a cap this frame
     std::size_t sectionOpenFeatures = 0;  // open features crossing a plane: cut without a cap
 };
@@ -119,7 +124,9 @@ public:
     void draw(const GpuModel& model, const DrawOptions& options);
     // Draws parts of a model: runsPerPrimitive[p] are index runs of its primitive p (from the model's
     // occludee tree, OccludeeTree.h), one glMultiDrawElements per primitive that has runs. Counts the
-    // triangles drawn and one draw per primitive drawn.
+    // triangles drawn and one draw per primitive drawn. Both draw and drawRuns leave out the facing
+    // classes of a back-face-culled primitive that face away from the eye (cutBackFacingClasses,
+    // FacingClasses.h: GL would cull them all); CITYLOD_FACING_CULL=0 keeps them.
     void drawRuns(const GpuModel& model, std::span<const std::vector<IndexRun>> runsPerPrimitive,
                   const DrawOptions& options);
     // Line segments between consecutive pairs of world points (double; made eye-relative before they
