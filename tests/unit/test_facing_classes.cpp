@@ -40,23 +40,24 @@ std::vector<std::array<glm::dvec3, 3>> wall(const glm::dvec3& at, const glm::dve
 
 TEST(FacingClasses, ClassOfANormalFollowsItsBandAndSector) {
     // Bands by n.z / |n|: >= 0.98 up, (0.2, 0.98) sloping up, [-0.2, 0.2] upright, (-0.98, -0.2) sloping
-    // down, <= -0.98 down. Upright sectors of 45 degrees from +x counter-clockwise start at class 5, the
-    // sloping ones (90 degrees) at 1 and 13. Length does not matter.
+    // down, <= -0.98 down. Upright sectors of 22.5 degrees from +x counter-clockwise start at class 9, the
+    // sloping ones (45 degrees) at 1 and 25. Length does not matter.
     EXPECT_EQ(facingClassOf({0, 0, 3}), 0u);
-    EXPECT_EQ(facingClassOf({0, 0, -0.5}), 17u);
+    EXPECT_EQ(facingClassOf({0, 0, -0.5}), 33u);
     EXPECT_EQ(facingClassOf({0.1, 0, 1}), 0u) << "5.7 degrees off vertical is still flat";
-    EXPECT_EQ(facingClassOf({2, 0, 0}), 5u);
-    EXPECT_EQ(facingClassOf({1, 1, 0}), 6u);
-    EXPECT_EQ(facingClassOf({0, 1, 0}), 7u);
-    EXPECT_EQ(facingClassOf({-1, 0, 0}), 9u);
-    EXPECT_EQ(facingClassOf({0, -1, 0}), 11u);
-    EXPECT_EQ(facingClassOf({1, -1, 0}), 12u);
-    EXPECT_EQ(facingClassOf({std::cos(20 * kPi / 180), std::sin(20 * kPi / 180), 0}), 5u) << "20 degrees: sector 0";
-    EXPECT_EQ(facingClassOf({std::cos(25 * kPi / 180), std::sin(25 * kPi / 180), 0}), 6u) << "25 degrees: sector 1";
+    EXPECT_EQ(facingClassOf({2, 0, 0}), 9u);
+    EXPECT_EQ(facingClassOf({1, 1, 0}), 11u);
+    EXPECT_EQ(facingClassOf({0, 1, 0}), 13u);
+    EXPECT_EQ(facingClassOf({-1, 0, 0}), 17u);
+    EXPECT_EQ(facingClassOf({0, -1, 0}), 21u);
+    EXPECT_EQ(facingClassOf({1, -1, 0}), 23u);
+    EXPECT_EQ(facingClassOf({std::cos(10 * kPi / 180), std::sin(10 * kPi / 180), 0}), 9u) << "10 degrees: sector 0";
+    EXPECT_EQ(facingClassOf({std::cos(15 * kPi / 180), std::sin(15 * kPi / 180), 0}), 10u) << "15 degrees: sector 1";
+    EXPECT_EQ(facingClassOf({std::cos(-10 * kPi / 180), std::sin(-10 * kPi / 180), 0}), 9u) << "-10 degrees: sector 0";
     EXPECT_EQ(facingClassOf({1, 0, 1}), 1u);
-    EXPECT_EQ(facingClassOf({0, 1, 1}), 2u);
-    EXPECT_EQ(facingClassOf({0, -1, -1}), 16u);
-    EXPECT_EQ(facingClassOf({-1, 0, -1}), 15u);
+    EXPECT_EQ(facingClassOf({0, 1, 1}), 3u);
+    EXPECT_EQ(facingClassOf({0, -1, -1}), 31u);
+    EXPECT_EQ(facingClassOf({-1, 0, -1}), 29u);
     EXPECT_EQ(facingClassOf({0, 0, 0}), 0u) << "a degenerate triangle";
 }
 
@@ -157,7 +158,7 @@ TEST(FacingClasses, SortedBoxLeavesOutExactlyItsFacesTurnedAway) {
     const OccludeeMesh mesh{glm::dvec3(0.0), positions, &indices};
     const OccludeeTree tree = occludeeTreeSortingIndices(std::span<const OccludeeMesh>(&mesh, 1), bounds, 32, 8.0, 0);
     ASSERT_EQ(tree.classes, kFacingClasses);
-    // Class blocks follow class order: roof (0), then walls by sector, then the floor (17) last.
+    // Class blocks follow class order: roof (0), then walls by sector, then the floor (33) last.
     const auto rootRuns = tree.primitiveRuns(0, 0);
     ASSERT_EQ(rootRuns.size(), 6u);
     for (std::size_t k = 0; k + 1 < rootRuns.size(); ++k) EXPECT_EQ(rootRuns[k].first + rootRuns[k].count, rootRuns[k + 1].first);

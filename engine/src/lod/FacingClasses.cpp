@@ -29,9 +29,9 @@ std::uint32_t facingClassOf(const glm::dvec3& n) {
     const double z = n.z / len;
     if (z >= kFlat) return 0;
     if (z <= -kFlat) return kFacingClasses - 1;
-    if (z > kUpright) return 1 + azimuthSector(n.x, n.y, 4);
-    if (z >= -kUpright) return 5 + azimuthSector(n.x, n.y, 8);
-    return 13 + azimuthSector(n.x, n.y, 4);
+    if (z > kUpright) return 1 + azimuthSector(n.x, n.y, 8);
+    if (z >= -kUpright) return 9 + azimuthSector(n.x, n.y, 16);
+    return 25 + azimuthSector(n.x, n.y, 8);
 }
 
 void FacingBoundsBuilder::addAxis(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {

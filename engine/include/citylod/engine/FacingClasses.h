@@ -11,12 +11,13 @@
 // (the image is unchanged) - the cone test of meshoptimizer's meshopt_computeClusterBounds, with a box
 // instead of an apex.
 //
-// Classes, by the face normal n: 0 up (n.z >= 0.98 |n|, within 11.5 degrees of vertical), 1 .. 4 sloping
-// up (0.2 |n| < n.z < 0.98 |n|) in four 90-degree sectors of azimuth, 5 .. 12 upright (|n.z| <= 0.2 |n|: walls)
-// in eight 45-degree sectors, 13 .. 16 sloping down in four sectors, 17 down. Sector k of m is centred on
-// k · 360/m degrees from +x, counter-clockwise. The bands are narrow where a city's faces gather (flat
-// roofs and floors, upright walls) so their cones stay tight. A sorted index buffer keeps this order, so
-// the classes one eye sees tend to be neighbours (few runs).
+// Classes, by the face normal n: 0 up (n.z >= 0.98 |n|, within 11.5 degrees of vertical), 1 .. 8 sloping
+// up (0.2 |n| < n.z < 0.98 |n|) in eight 45-degree sectors of azimuth, 9 .. 24 upright (|n.z| <= 0.2 |n|:
+// walls) in sixteen 22.5-degree sectors, 25 .. 32 sloping down in eight sectors, 33 down. Sector k of m is
+// centred on k · 360/m degrees from +x, counter-clockwise. Bands and sectors are narrow where a city's
+// faces gather (flat roofs and floors, upright walls) so their cones stay tight: with 8 upright sectors
+// the bird's-eye camera left out 162 k of its 293 k back faces, with 16 it leaves out 200 k. A sorted
+// index buffer keeps this order, so the classes one eye sees tend to be neighbours (few runs).
 // Nothing here touches GL; tests use hand-made triangles.
 
 #include "citylod/core/Bounds.h"
@@ -27,7 +28,7 @@
 
 namespace citylod {
 
-inline constexpr std::uint32_t kFacingClasses = 18;
+inline constexpr std::uint32_t kFacingClasses = 34;
 
 // The class of a face normal (any length: the cross product of two edges). A zero normal (a degenerate
 // triangle, which draws nothing) gets class 0.
