@@ -330,6 +330,38 @@ TEST(TilesetRender, OcclusionCullingDrawsOnlyTheSeenPartsOfATile) {
     EXPECT_TRUE(cmp.passed) << cmp.summary();
 }
 
+TEST(TilesetRender, OcclusionProbesThinOutWhileTheyFindNothing) {
+    // From above nothing is hidden, so every probe (a frame with a depth read-back) finds under a tenth
+    // of the triangles hidden and culling rests: 15 frames, then 30, 60 and 120 at most. Over 400 frames
+    // that is about 6 probes (1, 17, 48, 109, 230, 351); with a fixed 15-frame rest it would be 25.
+    CITYLOD_REQUIRE_GL();
+    const auto dir = std::filesystem::path(testOutputDir()) / "tileset-probes";
+    std::filesystem::remove_all(dir);
+    auto ts = writeTestTileset(dir);
+    ASSERT_TRUE(ts.ok()) << ts.error().message;
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    ASSERT_TRUE(fb.ok() && renderer.ok());
+    TilesetViewOptions options;
+    options.lod.pixelThreshold = 60.0;
+    auto view = TilesetView::open(dir, *renderer, options);
+    ASSERT_TRUE(view.ok()) << view.error().message;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end && !(*view)->settled()) {
+        (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_TRUE((*view)->settled());
+    int probes = 0;
+    for (int i = 0; i < 400; ++i) {
+        const TilesetFrameStats& st = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+        EXPECT_EQ(st.occludedNodes, 0u);
+        probes += st.occlusionMs > 0.0;
+    }
+    EXPECT_GE(probes, 2);
+    EXPECT_LE(probes, 9);
+}
+
 TEST(TilesetRender, BackFacingClassesLeftOutKeepTheImage) {
     // The sixteen buildings in one tile (192 triangles: boxes with floors), seen obliquely from above:
     // every floor and the walls turned away face away from the eye. Leaving out the facing classes that

@@ -282,8 +282,15 @@ void TilesetView::drawSelection(TilesetFrameStats& st) {
         st.occludedTriangles += triangles > drawnA + drawnB ? triangles - drawnA - drawnB : 0;
     }
     // The read-back is a sync point (the raster threads finish pass a while the render thread waits), so
-    // a view that hides under a tenth of its triangles rests for a while and is then probed again.
-    if (hiddenTriangles * 10 < allTriangles) occlusionRestFrames_ = kOcclusionRestFrames;
+    // a view that hides under a tenth of its triangles rests for a while and is then probed again; the
+    // rests grow while the probes keep finding nothing (docs/benchmarks.md, session 8: in the bird's-eye
+    // climb each probe was a 12-18 ms read-back on an 80 ms frame).
+    if (hiddenTriangles * 10 < allTriangles) {
+        occlusionRestFrames_ = occlusionRestLength_;
+        occlusionRestLength_ = std::min(2 * occlusionRestLength_, kOcclusionMaxRestFrames);
+    } else {
+        occlusionRestLength_ = kOcclusionRestFrames;
+    }
 }
 
 const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent, const Camera& camera,

@@ -159,8 +159,12 @@ private:
     std::vector<std::uint32_t> refreshScratch_, staleScratch_;
     std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
-    static constexpr int kOcclusionRestFrames = 15;  // one-pass frames after a probe that hid < 10 %
+    // One-pass frames after a probe that hid < 10 %: 15, doubled after each further such probe up to 120
+    // (an open view far above the roofs, where every probe only costs its read-back), back to 15 once a
+    // probe hides enough.
+    static constexpr int kOcclusionRestFrames = 15, kOcclusionMaxRestFrames = 120;
     int occlusionRestFrames_ = 0;
+    int occlusionRestLength_ = kOcclusionRestFrames;
     bool capErrorLogged_ = false;
     bool trimDisabledByEnv_ = false;  // CITYLOD_TEXTURE_TRIM=0 (read once, in open)
 };
