@@ -163,8 +163,8 @@ OccludeeTree occludeeTreeSortingIndices(std::span<const OccludeeMesh> meshes, co
                 bucket[t] = std::uint32_t(lastBucket);
                 continue;
             }
-            // A leaf means some corner is valid; a triangle with an invalid corner draws nothing useful,
-            // so it joins class 0 without bounds (it cannot be proven either way, and need not be).
+            // A leaf means some corner is valid. A triangle with an invalid corner has no known facing:
+            // it joins class 0, which is then never proven to face away (unprovable below).
             const bool valid = indices[3 * t] < mesh.positions.size() && indices[3 * t + 1] < mesh.positions.size() &&
                                indices[3 * t + 2] < mesh.positions.size();
             std::uint32_t c = 0;
