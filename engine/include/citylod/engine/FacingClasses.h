@@ -63,7 +63,8 @@ private:
 // True when every triangle the bounds can hold faces away from `eye` (the eye is strictly behind its
 // plane), so back-face culling would discard all of them. Conservative: false when in doubt (an empty box,
 // a wide cone, the eye inside or close to the box). The box is padded by a centimetre, the float rounding
-// of vertices relative to a double origin.
+// of vertices relative to a double origin. For a perspective view from `eye` (Camera's only projection):
+// an orthographic view culls by its direction, not a position, and would need its own test.
 bool facesAwayFrom(const FacingBounds& bounds, const glm::dvec3& eye);
 
 } // namespace citylod
