@@ -1,9 +1,12 @@
 #version 450 core
 // Lambert sun + hemisphere ambient, texture times base colour, exponential-squared distance fog.
 // Lighting is computed in linear space and encoded to sRGB at the end (textures are sRGB-decoded on fetch).
+// CITYLOD_FOG: the variant with fog (mesh.vert); without it the fog term is not computed at all.
 in vec3 vNormal;
 in vec2 vUv;
+#ifdef CITYLOD_FOG
 in vec3 vViewPos;
+#endif
 flat in vec4 vFlatColor;
 
 uniform vec4 uBaseColor;
@@ -11,6 +14,7 @@ uniform vec4 uTint;  // debug colour (rgb, linear) replacing uTint.a of the albe
 uniform bool uHasTexture;
 uniform sampler2D uTexture;
 uniform vec3 uSunDirection;
+uniform vec3 uFillDirection;  // normalize(-sunDirection.xy, 0): the side opposite the sun, set once a frame
 uniform vec3 uHorizonColor;
 uniform vec3 uZenithColor;
 uniform float uFogDensity;
@@ -27,10 +31,12 @@ void main() {
     // Sky light from above, bounce light from the ground, both nearly neutral so surface colours read
     // true; a weak fill from the side opposite the sun keeps shadowed facades legible.
     vec3 ambient = mix(vec3(0.30, 0.29, 0.27), vec3(0.42, 0.45, 0.50), 0.5 + 0.5 * n.z);
-    float fill = max(dot(n, -normalize(vec3(uSunDirection.xy, 0.0))), 0.0) * 0.12;
+    float fill = max(dot(n, uFillDirection), 0.0) * 0.12;
     vec3 color = albedo.rgb * (ambient + fill + vec3(1.0, 0.97, 0.92) * sun * 0.75);
+#ifdef CITYLOD_FOG
     float d = length(vViewPos) * uFogDensity;
     float fog = 1.0 - exp(-d * d);
     color = mix(color, uHorizonColor, clamp(fog, 0.0, 1.0));
+#endif
     fragColor = vec4(pow(color, vec3(1.0 / 2.2)), 1.0);
 }

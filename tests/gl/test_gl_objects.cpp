@@ -95,10 +95,37 @@ TEST(GlObjects, ShaderCompileErrorNamesFileAndLine) {
     EXPECT_NE(p.error().message.find("shaders/broken.frag:4:"), std::string::npos) << p.error().message;
 }
 
+// Defines go in after #version with a #line directive, so an error still names the file's own line (4),
+// not that line plus the defines.
+TEST(GlObjects, ShaderDefinesKeepErrorLineNumbers) {
+    CITYLOD_REQUIRE_GL();
+    const std::string broken = "#version 450 core\nout vec4 c;\nvoid main() {\n  c = UNDEFINED_WITHOUT_DEFINE;\n}\n";
+    auto defined = gl::insertDefines(broken, "#define UNDEFINED_WITHOUT_DEFINE vec4(1.0)\n#define B 2", "b.frag");
+    ASSERT_TRUE(defined.ok());
+    EXPECT_TRUE(gl::Program::fromSources({{GL_FRAGMENT_SHADER, "b.frag", *defined}}).ok());
+    auto other = gl::insertDefines(broken, "#define A 1\n#define B 2\n#define C 3", "b.frag");
+    ASSERT_TRUE(other.ok());
+    auto p = gl::Program::fromSources({{GL_FRAGMENT_SHADER, "shaders/b.frag", *other}});
+    ASSERT_FALSE(p.ok());
+    EXPECT_NE(p.error().message.find("shaders/b.frag:4:"), std::string::npos) << p.error().message;
+    EXPECT_FALSE(gl::insertDefines("void main() {}\n", "#define A 1", "x.frag").ok());
+    EXPECT_EQ(*gl::insertDefines(broken, "", "b.frag"), broken);
+}
+
 TEST(GlObjects, EmbeddedShadersCompile) {
     CITYLOD_REQUIRE_GL();
     auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"});
     EXPECT_TRUE(mesh.ok()) << (mesh.ok() ? "" : mesh.error().message);
+    // Every variant the renderer uses compiles; fog's uniforms are live only in the fog variants.
+    for (const char* defines : {"#define CITYLOD_SECTION_PLANES 1", "#define CITYLOD_FOG 1",
+                                "#define CITYLOD_SECTION_PLANES 1\n#define CITYLOD_FOG 1"}) {
+        auto variant = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"}, defines);
+        ASSERT_TRUE(variant.ok()) << defines << ": " << (variant.ok() ? "" : variant.error().message);
+        EXPECT_EQ(variant->uniform("uFogDensity") >= 0, std::string(defines).find("FOG") != std::string::npos);
+        EXPECT_EQ(variant->uniform("uClipCount") >= 0, std::string(defines).find("SECTION") != std::string::npos);
+    }
+    ASSERT_TRUE(mesh.ok());
+    EXPECT_LT(mesh->uniform("uFogDensity"), 0);
     auto missing = gl::Program::fromEmbedded({"nope.vert"});
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().message.find("nope.vert"), std::string::npos);

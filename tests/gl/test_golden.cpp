@@ -184,3 +184,52 @@ TEST(Golden, FlushingMidFrameKeepsTheImage) {
     const test::ImageComparison c = test::compareImages(everyModel, atTheEnd, test::ImageTolerance{8, 0.0005, 0.1});
     EXPECT_TRUE(c.passed) << c.summary();
 }
+
+// The renderer draws each frame with the mesh program variant its settings need (clip distances only with
+// section planes, the fog's view position only with fog). One renderer switching between them frame by
+// frame must give each frame the image a renderer made for it alone would: a plane that keeps the whole
+// scene clips nothing, one through the middle removes half, fog tints the far ground, and a plain frame
+// after all of them matches the first.
+TEST(Golden, EachFrameDrawsWithTheVariantItsSettingsNeed) {
+    CITYLOD_REQUIRE_GL();
+    const Scene scene = makeBoxesScene();
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    ASSERT_TRUE(fb.ok() && renderer.ok());
+    const GpuModel model = renderer->upload(scene);
+    const auto frame = [&](const RenderSettings& settings) {
+        renderer->beginFrame(fb->id(), {kW, kH}, boxesCamera(), settings);
+        renderer->draw(model);
+        renderer->endFrame();
+        return fb->readPixels();
+    };
+    RenderSettings keepAll;  // z + 100 >= 0: the whole scene (40 m across, below 30 m) is on the kept side
+    keepAll.section.planes = {Plane{{0.0, 0.0, 1.0}, 100.0}};
+    keepAll.section.caps = false;
+    RenderSettings cutWest = keepAll;  // x >= 0: the west half goes
+    cutWest.section.planes = {Plane{{1.0, 0.0, 0.0}, 0.0}};
+    RenderSettings fog;
+    fog.fogDensity = 0.02f;  // at 50 m: 1 - exp(-1) = 63 % horizon colour
+
+    const Image plain = frame(RenderSettings{});
+    const Image kept = frame(keepAll);
+    const Image cut = frame(cutWest);
+    const Image fogged = frame(fog);
+    const Image plainAgain = frame(RenderSettings{});
+    ASSERT_FALSE(plain.empty());
+
+    const test::ImageTolerance same{2, 0.0, 0.01};
+    const test::ImageComparison keptVsPlain = test::compareImages(kept, plain, same);
+    EXPECT_TRUE(keptVsPlain.passed) << "a plane keeping everything changed the image: " << keptVsPlain.summary();
+    const test::ImageComparison again = test::compareImages(plainAgain, plain, same);
+    EXPECT_TRUE(again.passed) << "the plain frame after section and fog frames differs: " << again.summary();
+    const test::ImageComparison cutVsPlain = test::compareImages(cut, plain, same);
+    EXPECT_GT(cutVsPlain.differingShare, 0.05) << "the plane through the middle clipped nothing";
+    const test::ImageComparison fogVsPlain = test::compareImages(fogged, plain, same);
+    EXPECT_GT(fogVsPlain.differingShare, 0.2) << "fog did not change the image";
+
+    // A fresh renderer drawing only the fog frame agrees with the one that switched into it.
+    const Image fogAlone = render(scene, boxesCamera(), kW, kH, fog);
+    const test::ImageComparison fogSame = test::compareImages(fogged, fogAlone, same);
+    EXPECT_TRUE(fogSame.passed) << fogSame.summary();
+}

@@ -138,14 +138,30 @@ Result<Program> Program::fromSources(std::initializer_list<Source> sources) {
     return p;
 }
 
+Result<std::string> insertDefines(std::string_view source, std::string_view defines, std::string_view path) {
+    std::string text(source);
+    if (defines.empty()) return text;
+    const std::size_t eol = text.find('\n');
+    if (text.rfind("#version", 0) != 0 || eol == std::string::npos)
+        return makeError(ErrorCode::Internal, std::string(path) + ": defines need a #version first line");
+    text.insert(eol + 1, std::string(defines) + (defines.back() == '\n' ? "" : "\n") + "#line 2\n");
+    return text;
+}
+
 Result<Program> Program::fromEmbedded(std::initializer_list<std::string_view> shaderNames) {
+    return fromEmbedded(shaderNames, {});
+}
+
+Result<Program> Program::fromEmbedded(std::initializer_list<std::string_view> shaderNames, std::string_view defines) {
     std::vector<Source> sources;
     for (std::string_view name : shaderNames) {
         const shaders::EmbeddedShader* s = shaders::find(name);
         if (!s) return makeError(ErrorCode::Internal, "shader '" + std::string(name) + "' is not embedded");
         auto stage = stageFromName(name);
         if (!stage) return stage.error();
-        sources.push_back({*stage, std::string(s->path), std::string(s->source)});
+        auto text = insertDefines(s->source, defines, s->path);
+        if (!text) return text.error();
+        sources.push_back({*stage, std::string(s->path), std::move(*text)});
     }
     // initializer_list cannot be built at run time; link through a small adapter.
     switch (sources.size()) {

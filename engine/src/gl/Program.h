@@ -19,6 +19,9 @@ public:
     // Each name is an embedded shader ("mesh.vert"); the stage comes from the extension
     // (.vert .frag .geom .comp .tesc .tese).
     static Result<Program> fromEmbedded(std::initializer_list<std::string_view> shaderNames);
+    // The same with `defines` ("#define NAME 1" lines) placed after each shader's #version line; a #line
+    // directive after them keeps compile errors pointing at the file's own line numbers.
+    static Result<Program> fromEmbedded(std::initializer_list<std::string_view> shaderNames, std::string_view defines);
     // From source text directly; `path` labels the source in error messages (used by tests).
     struct Source {
         GLenum stage;
@@ -30,6 +33,11 @@ public:
     void use() const { glUseProgram(handle_.id()); }
     GLuint id() const { return handle_.id(); }
     GLint uniform(const char* name) const;
+
+    // By location (uniform(name), looked up once): for uniforms set on every draw.
+    void set(GLint location, int v) const { glProgramUniform1i(id(), location, v); }
+    void set(GLint location, const glm::vec4& v) const { glProgramUniform4fv(id(), location, 1, &v.x); }
+    void set(GLint location, const glm::mat4& m) const { glProgramUniformMatrix4fv(id(), location, 1, GL_FALSE, &m[0][0]); }
 
     void set(const char* name, int v) const { glProgramUniform1i(id(), uniform(name), v); }
     void set(const char* name, float v) const { glProgramUniform1f(id(), uniform(name), v); }
@@ -44,6 +52,10 @@ private:
     GlObject<deleteProgram> handle_;
     mutable std::unordered_map<std::string, GLint> uniforms_;
 };
+
+// `source` with `defines` inserted after its #version line, then "#line 2" so that the driver numbers the
+// lines as in the file. An error (naming `path`) when the first line is not #version.
+Result<std::string> insertDefines(std::string_view source, std::string_view defines, std::string_view path);
 
 // Rewrites a driver info log so "0:12(5): error" style positions name `path` and the line.
 std::string annotateShaderLog(std::string_view log, std::string_view path);

@@ -32,10 +32,25 @@ void enableClipDistances(int count) {
         else glDisable(GLenum(GL_CLIP_DISTANCE0 + k));
     }
 }
+
+// Mesh program variants, indexed by meshVariant(): bit 0 section planes (clip distances), bit 1 fog.
+constexpr int kMeshVariants = 4;
+constexpr int meshVariant(bool sectionPlanes, bool fog) { return (sectionPlanes ? 1 : 0) | (fog ? 2 : 0); }
+constexpr std::string_view kMeshVariantDefines[kMeshVariants] = {
+    "", "#define CITYLOD_SECTION_PLANES 1", "#define CITYLOD_FOG 1",
+    "#define CITYLOD_SECTION_PLANES 1\n#define CITYLOD_FOG 1"};
 } // namespace
 
 struct Renderer::Impl {
-    gl::Program mesh;
+    // Without sections or fog the plain variant is drawn: on llvmpipe the six clip distances and the fog's
+    // view position cost vertex and setup time on every triangle (docs/benchmarks.md, session 9).
+    gl::Program meshVariants[kMeshVariants];
+    const gl::Program* mesh = &meshVariants[0];  // this frame's variant
+    struct DrawUniforms {  // locations of the uniforms set on every draw, per variant
+        GLint modelView = -1, baseColor = -1, hasTexture = -1, tint = -1;
+    };
+    DrawUniforms meshDrawUniforms[kMeshVariants];
+    const DrawUniforms* drawUniforms = &meshDrawUniforms[0];
     gl::Program sky;
     glm::mat4 inverseRotationViewProjection{1.0f};  // of this frame, for the sky drawn in endFrame
     gl::Program lines;
@@ -69,17 +84,22 @@ Renderer::~Renderer() = default;
 
 Result<Renderer> Renderer::create() {
     Renderer r;
-    auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"});
-    if (!mesh) return mesh.error();
+    for (int v = 0; v < kMeshVariants; ++v) {
+        auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"}, kMeshVariantDefines[v]);
+        if (!mesh) return mesh.error();
+        r.impl_->meshVariants[v] = std::move(*mesh);
+        r.impl_->meshVariants[v].set("uTexture", 0);
+        const gl::Program& p = r.impl_->meshVariants[v];
+        r.impl_->meshDrawUniforms[v] = {p.uniform("uModelView"), p.uniform("uBaseColor"), p.uniform("uHasTexture"),
+                                        p.uniform("uTint")};
+    }
     auto sky = gl::Program::fromEmbedded({"sky.vert", "sky.frag"});
     if (!sky) return sky.error();
     auto lines = gl::Program::fromEmbedded({"lines.vert", "lines.frag"});
     if (!lines) return lines.error();
-    r.impl_->mesh = std::move(*mesh);
     r.impl_->sky = std::move(*sky);
     r.impl_->lines = std::move(*lines);
     r.impl_->lineVao = gl::VertexArray::create();
-    r.impl_->mesh.set("uTexture", 0);
     r.impl_->emptyVao = gl::VertexArray::create();
     r.impl_->timer = gl::GpuTimer::create();
     auto caps = SectionCaps::create();
@@ -173,23 +193,29 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     glDepthMask(GL_TRUE);
     glFrontFace(GL_CCW);
     glPolygonMode(GL_FRONT_AND_BACK, settings.wireframe ? GL_LINE : GL_FILL);
-    s.mesh.use();
-    s.mesh.set("uProjection", s.projection);
-    s.mesh.set("uSunDirection", settings.sunDirection);
-    s.mesh.set("uHorizonColor", settings.horizonColor);
-    s.mesh.set("uZenithColor", settings.zenithColor);
-    s.mesh.set("uFogDensity", settings.fogDensity);
+    const int clipCount = int(std::min<std::size_t>(settings.section.planes.size(), kMaxSectionPlanes));
+    const int variant = meshVariant(clipCount > 0, settings.fogDensity > 0.0f);
+    s.mesh = &s.meshVariants[variant];
+    s.drawUniforms = &s.meshDrawUniforms[variant];
+    s.mesh->use();
+    s.mesh->set("uProjection", s.projection);
+    s.mesh->set("uSunDirection", settings.sunDirection);
+    // The fill light comes from the side opposite the sun, level with the ground (none with the sun overhead).
+    const glm::vec3 away(-settings.sunDirection.x, -settings.sunDirection.y, 0.0f);
+    s.mesh->set("uFillDirection", glm::length(away) > 1e-6f ? glm::normalize(away) : glm::vec3(0.0f));
+    s.mesh->set("uHorizonColor", settings.horizonColor);
+    s.mesh->set("uZenithColor", settings.zenithColor);
+    s.mesh->set("uFogDensity", settings.fogDensity);
 
     // Section planes: clip distances in every geometry shader (mesh: view frame, lines: eye-relative).
     s.sectionFrame = SectionFrame{framebuffer, extent, camera.eye, s.rotationView, s.projection};
-    const int clipCount = int(std::min<std::size_t>(settings.section.planes.size(), kMaxSectionPlanes));
     for (int k = 0; k < clipCount; ++k) {
         const Plane& p = settings.section.planes[std::size_t(k)];
         const std::string name = "uClipPlanes[" + std::to_string(k) + "]";
-        s.mesh.set(name.c_str(), SectionCaps::viewPlane(s.sectionFrame, p));
+        s.mesh->set(name.c_str(), SectionCaps::viewPlane(s.sectionFrame, p));
         s.lines.set(name.c_str(), glm::vec4(glm::vec3(p.normal), float(glm::dot(p.normal, camera.eye) + p.d)));
     }
-    s.mesh.set("uClipCount", clipCount);
+    s.mesh->set("uClipCount", clipCount);
     s.lines.set("uClipCount", clipCount);
     enableClipDistances(clipCount);
 }
@@ -199,7 +225,7 @@ Result<void> Renderer::drawSectionCaps(std::span<const GpuModel* const> models) 
     if (!s.settings.section.active() || !s.settings.section.caps) return {};
     auto st = s.caps->draw(s.sectionFrame, s.settings.section, models);
     // Back to the state draw() expects: mesh program, all planes clipping, fill mode as configured.
-    s.mesh.use();
+    s.mesh->use();
     enableClipDistances(int(std::min<std::size_t>(s.settings.section.planes.size(), kMaxSectionPlanes)));
     glPolygonMode(GL_FRONT_AND_BACK, s.settings.wireframe ? GL_LINE : GL_FILL);
     if (!st) return st.error();
@@ -250,16 +276,17 @@ void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<Index
     Impl& s = *impl_;
     const auto& m = model.impl();
     const bool whole = runsPerPrimitive.empty();
-    s.mesh.set("uTint", options.tint);
+    const Impl::DrawUniforms& u = *s.drawUniforms;
+    s.mesh->set(u.tint, options.tint);
     for (std::size_t pi = 0; pi < m.primitives.size(); ++pi) {
         const GpuPrimitive& p = m.primitives[pi];
         if (!whole && (pi >= runsPerPrimitive.size() || runsPerPrimitive[pi].empty())) continue;
         // Camera-relative: the translation origin - eye is formed in double, then rounded once.
         const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
-        s.mesh.set("uModelView", glm::mat4(modelView));
-        s.mesh.set("uBaseColor", p.baseColor);
+        s.mesh->set(u.modelView, glm::mat4(modelView));
+        s.mesh->set(u.baseColor, p.baseColor);
         const bool textured = s.settings.textures && p.texture >= 0;
-        s.mesh.set("uHasTexture", textured ? 1 : 0);
+        s.mesh->set(u.hasTexture, textured ? 1 : 0);
         if (textured) m.textures[std::size_t(p.texture)].bind(0);
         if (s.settings.cullBackFaces && !p.doubleSided) glEnable(GL_CULL_FACE);
         else glDisable(GL_CULL_FACE);
@@ -337,7 +364,7 @@ void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec
         enableClipDistances(int(std::min<std::size_t>(s.settings.section.planes.size(), kMaxSectionPlanes)));
     }
     ++s.stats.draws;
-    s.mesh.use();
+    s.mesh->use();
 }
 
 FrameStats Renderer::endFrame() {
