@@ -73,6 +73,7 @@ add_library(citylod_engine
   src/lod/OcclusionBuffer.cpp
   src/lod/OccludeeTree.cpp
   src/lod/FacingClasses.cpp
+  src/lod/CrossFade.cpp
   src/render/CameraPath.cpp
   src/render/TileRenderer.cpp
   src/stream/TileStreamer.cpp

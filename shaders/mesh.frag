@@ -2,6 +2,9 @@
 // Lambert sun + hemisphere ambient, texture times base colour, exponential-squared distance fog.
 // Lighting is computed in linear space and encoded to sRGB at the end (textures are sRGB-decoded on fetch).
 // CITYLOD_FOG: the variant with fog (mesh.vert); without it the fog term is not computed at all.
+// CITYLOD_SCREEN_DOOR: the cross-fade variant (CrossFade.h): a draw keeps only the pixels whose 4x4
+// Bayer threshold lies on its side of uScreenDoor. A separate variant because a shader that can discard
+// loses early depth testing on llvmpipe, which every opaque draw would then pay for.
 in vec3 vNormal;
 in vec2 vUv;
 #ifdef CITYLOD_FOG
@@ -18,10 +21,20 @@ uniform vec3 uFillDirection;  // normalize(-sunDirection.xy, 0): the side opposi
 uniform vec3 uHorizonColor;
 uniform vec3 uZenithColor;
 uniform float uFogDensity;
+#ifdef CITYLOD_SCREEN_DOOR
+uniform vec2 uScreenDoor;  // x: coverage c; y = 0 keeps thresholds b < c (fading in), 1 keeps b >= 1 - c
+#endif
 
 out vec4 fragColor;
 
 void main() {
+#ifdef CITYLOD_SCREEN_DOOR
+    // Ordered-dither thresholds (b + 0.5) / 16 of the 4x4 Bayer matrix: every 16 pixels hold each once.
+    const float bayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3.0, 11.0, 1.0, 9.0, 15.0, 7.0, 13.0, 5.0);
+    ivec2 p = ivec2(gl_FragCoord.xy) & 3;
+    float b = (bayer[p.y * 4 + p.x] + 0.5) / 16.0;
+    if (uScreenDoor.y > 0.5 ? b < 1.0 - uScreenDoor.x : b >= uScreenDoor.x) discard;
+#endif
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;
     vec4 albedo = uBaseColor;

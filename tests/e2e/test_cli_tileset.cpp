@@ -101,16 +101,23 @@ TEST(CliTileset, PathThenImageSequence) {
         std::snprintf(name, sizeof name, "frame_%05d.png", i);
         EXPECT_TRUE(fs::exists(frames / name)) << name;
     }
-    // The frame log: a header and one row per frame, frame numbers in order, 19 columns each (then
-    // occluded nodes and triangles, read-back and box-test ms, triangles left out as facing away, index runs).
+    // The frame log: a header and one row per frame, frame numbers in order, 23 columns each (then
+    // occluded nodes and triangles, read-back and box-test ms, triangles left out as facing away, index
+    // runs, the decoding threads' CPU ms, nodes fading in and out, the share of pixels changed).
     auto csv = readFileBytes(log);
     ASSERT_TRUE(csv.ok());
     const auto rows = lines(std::string(csv->begin(), csv->end()));
     ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[0].rfind("frame,path_s,wall_ms,", 0), 0u) << rows[0];
+    EXPECT_NE(rows[0].find(",worker_cpu_ms,fading_in,fading_out,changed_share"), std::string::npos) << rows[0];
     for (int i = 1; i < 5; ++i) {
         EXPECT_EQ(rows[std::size_t(i)].rfind(std::to_string(i - 1) + ",", 0), 0u) << rows[std::size_t(i)];
-        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 18) << rows[std::size_t(i)];
+        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 22) << rows[std::size_t(i)];
+        // No previous image for the first frame; a share in [0, 1] for the others.
+        const std::string row = rows[std::size_t(i)];
+        const double changed = std::stod(row.substr(row.rfind(',') + 1));
+        if (i == 1) EXPECT_EQ(changed, -1.0) << row;
+        else EXPECT_TRUE(changed >= 0.0 && changed <= 1.0) << row;
     }
 }
 

@@ -116,16 +116,22 @@ TEST(GlObjects, EmbeddedShadersCompile) {
     CITYLOD_REQUIRE_GL();
     auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"});
     EXPECT_TRUE(mesh.ok()) << (mesh.ok() ? "" : mesh.error().message);
-    // Every variant the renderer uses compiles; fog's uniforms are live only in the fog variants.
-    for (const char* defines : {"#define CITYLOD_SECTION_PLANES 1", "#define CITYLOD_FOG 1",
-                                "#define CITYLOD_SECTION_PLANES 1\n#define CITYLOD_FOG 1"}) {
+    // Every variant the renderer uses compiles (sections, fog and the cross-fade's screen door, in every
+    // combination); each one's uniforms are live only in the variants that have it.
+    for (int v = 1; v < 8; ++v) {
+        std::string defines;
+        if (v & 1) defines += "#define CITYLOD_SECTION_PLANES 1\n";
+        if (v & 2) defines += "#define CITYLOD_FOG 1\n";
+        if (v & 4) defines += "#define CITYLOD_SCREEN_DOOR 1\n";
         auto variant = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"}, defines);
         ASSERT_TRUE(variant.ok()) << defines << ": " << (variant.ok() ? "" : variant.error().message);
-        EXPECT_EQ(variant->uniform("uFogDensity") >= 0, std::string(defines).find("FOG") != std::string::npos);
-        EXPECT_EQ(variant->uniform("uClipCount") >= 0, std::string(defines).find("SECTION") != std::string::npos);
+        EXPECT_EQ(variant->uniform("uClipCount") >= 0, (v & 1) != 0) << defines;
+        EXPECT_EQ(variant->uniform("uFogDensity") >= 0, (v & 2) != 0) << defines;
+        EXPECT_EQ(variant->uniform("uScreenDoor") >= 0, (v & 4) != 0) << defines;
     }
     ASSERT_TRUE(mesh.ok());
     EXPECT_LT(mesh->uniform("uFogDensity"), 0);
+    EXPECT_LT(mesh->uniform("uScreenDoor"), 0);
     auto missing = gl::Program::fromEmbedded({"nope.vert"});
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().message.find("nope.vert"), std::string::npos);

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <vector>
 
 using namespace citylod;
@@ -74,6 +75,28 @@ Camera boxesCamera() {
 }
 
 constexpr int kW = 320, kH = 240;
+
+// One renderer drawing one model frame after frame from boxesCamera() into one framebuffer, each frame
+// read back: for tests of what changes between frames of the same renderer.
+struct BoxesFrames {
+    gl::Framebuffer fb;
+    Renderer renderer;
+    GpuModel model;
+    static std::optional<BoxesFrames> create(const Scene& scene) {
+        auto fb = gl::Framebuffer::create(kW, kH);
+        auto renderer = Renderer::create();
+        if (!fb || !renderer) return std::nullopt;
+        GpuModel model = renderer->upload(scene);
+        return BoxesFrames{std::move(*fb), std::move(*renderer), std::move(model)};
+    }
+    // The model drawn once per entry of `draws` (none: the sky alone).
+    Image frame(const RenderSettings& settings, std::initializer_list<DrawOptions> draws) {
+        renderer.beginFrame(fb.id(), {kW, kH}, boxesCamera(), settings);
+        for (const DrawOptions& d : draws) renderer.draw(model, d);
+        renderer.endFrame();
+        return fb.readPixels();
+    }
+};
 
 } // namespace
 
@@ -193,16 +216,9 @@ TEST(Golden, FlushingMidFrameKeepsTheImage) {
 TEST(Golden, EachFrameDrawsWithTheVariantItsSettingsNeed) {
     CITYLOD_REQUIRE_GL();
     const Scene scene = makeBoxesScene();
-    auto fb = gl::Framebuffer::create(kW, kH);
-    auto renderer = Renderer::create();
-    ASSERT_TRUE(fb.ok() && renderer.ok());
-    const GpuModel model = renderer->upload(scene);
-    const auto frame = [&](const RenderSettings& settings) {
-        renderer->beginFrame(fb->id(), {kW, kH}, boxesCamera(), settings);
-        renderer->draw(model);
-        renderer->endFrame();
-        return fb->readPixels();
-    };
+    auto rig = BoxesFrames::create(scene);
+    ASSERT_TRUE(rig);
+    const auto frame = [&](const RenderSettings& settings) { return rig->frame(settings, {DrawOptions{}}); };
     RenderSettings keepAll;  // z + 100 >= 0: the whole scene (40 m across, below 30 m) is on the kept side
     keepAll.section.planes = {Plane{{0.0, 0.0, 1.0}, 100.0}};
     keepAll.section.caps = false;
@@ -232,4 +248,49 @@ TEST(Golden, EachFrameDrawsWithTheVariantItsSettingsNeed) {
     const Image fogAlone = render(scene, boxesCamera(), kW, kH, fog);
     const test::ImageComparison fogSame = test::compareImages(fogged, fogAlone, same);
     EXPECT_TRUE(fogSame.passed) << fogSame.summary();
+}
+
+// The cross-fade's screen door (DrawOptions::coverage, mesh.frag CITYLOD_SCREEN_DOOR): two draws of
+// one model whose coverages sum to 1, one of them the complement, keep disjoint pixel sets that
+// together are every pixel, so they compose the opaque image; one draw alone at coverage 1/4 keeps
+// about a quarter of the model's pixels and shows the sky through the rest.
+TEST(Golden, ComplementaryScreenDoorsComposeTheOpaqueImage) {
+    CITYLOD_REQUIRE_GL();
+    auto rig = BoxesFrames::create(makeBoxesScene());
+    ASSERT_TRUE(rig);
+    const auto frame = [&](std::initializer_list<DrawOptions> draws) { return rig->frame(RenderSettings{}, draws); };
+    DrawOptions in, out;
+    in.coverage = 0.25f;
+    out.coverage = 0.75f;
+    out.complement = true;
+    const Image opaque = frame({DrawOptions{}});
+    const Image composed = frame({in, out});
+    const Image composedOtherOrder = frame({out, in});
+    const Image quarter = frame({in});
+    const Image sky = frame({});
+    const Image opaqueAgain = frame({DrawOptions{}});
+    ASSERT_FALSE(opaque.empty());
+
+    const test::ImageTolerance same{2, 0.0, 0.001};
+    EXPECT_TRUE(test::compareImages(composed, opaque, same).passed) << test::compareImages(composed, opaque, same).summary();
+    EXPECT_TRUE(test::compareImages(composedOtherOrder, opaque, same).passed);
+    EXPECT_TRUE(test::compareImages(opaqueAgain, opaque, same).passed) << "an opaque draw after screen doors differs";
+    // Pixels the model covers (they differ from the empty frame), and of those the ones the quarter kept.
+    std::size_t covered = 0, kept = 0;
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+            const auto differs = [&](const Image& a, const Image& b) {
+                for (int c = 0; c < 3; ++c)
+                    if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 8) return true;
+                return false;
+            };
+            if (!differs(opaque, sky)) continue;
+            ++covered;
+            if (!differs(quarter, sky)) continue;
+            ++kept;
+            EXPECT_FALSE(differs(quarter, opaque)) << "a kept pixel is not the opaque one at " << x << "," << y;
+        }
+    ASSERT_GT(covered, std::size_t(kW * kH / 10));
+    // Pixels behind others keep the farther box where the nearer one was discarded, so a bit over 1/4.
+    EXPECT_NEAR(double(kept) / double(covered), 0.25, 0.05);
 }

@@ -54,6 +54,17 @@ struct Rendered {
     bool settled = false;
 };
 
+// Frames until the view's selection is complete (at most 60 s); false if it never was.
+bool frameUntilSettled(TilesetView& view, unsigned framebuffer, const Camera& camera, const RenderSettings& settings) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < end) {
+        view.frame(framebuffer, {kW, kH}, camera, settings);
+        if (view.settled()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+}
+
 // Frames until the selection is complete (every wanted node resident, nothing in flight), then
 // `extraFrames` more (the last one is returned).
 Rendered renderSettled(const std::filesystem::path& tileset, const TilesetViewOptions& options, const Camera& camera,
@@ -66,15 +77,7 @@ Rendered renderSettled(const std::filesystem::path& tileset, const TilesetViewOp
     auto view = TilesetView::open(tileset, *renderer, options);
     EXPECT_TRUE(view.ok()) << (view.ok() ? "" : view.error().message);
     if (!view) return r;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < end) {
-        (*view)->frame(fb->id(), {kW, kH}, camera, settings);
-        if ((*view)->settled()) {
-            r.settled = true;
-            break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
+    r.settled = frameUntilSettled(**view, fb->id(), camera, settings);
     for (int i = 0; i < extraFrames; ++i) r.stats = (*view)->frame(fb->id(), {kW, kH}, camera, settings);
     r.image = fb->readPixels();
     r.failures = (*view)->streamer().failures();
@@ -346,12 +349,7 @@ TEST(TilesetRender, OcclusionProbesThinOutWhileTheyFindNothing) {
     options.lod.pixelThreshold = 60.0;
     auto view = TilesetView::open(dir, *renderer, options);
     ASSERT_TRUE(view.ok()) << view.error().message;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (std::chrono::steady_clock::now() < end && !(*view)->settled()) {
-        (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ASSERT_TRUE((*view)->settled());
+    ASSERT_TRUE(frameUntilSettled(**view, fb->id(), blockCamera(), greySky()));
     int probes = 0;
     for (int i = 0; i < 400; ++i) {
         const TilesetFrameStats& st = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
@@ -495,4 +493,63 @@ TEST(TilesetRender, RaisingTauRefreshesTrimmedTiles) {
     ASSERT_TRUE(fresh.settled);
     const ImageComparison cmp = compareImages(refreshedImage, fresh.image, ImageTolerance{16, 0.002, 0.5, 256});
     EXPECT_TRUE(cmp.passed) << cmp.summary();
+}
+
+// Cross-fade (TilesetViewOptions::crossFadeFrames, CrossFade.h): raising tau from 60 to 400 coarsens the
+// 16 leaves into the root in one frame. With a 4-frame fade the leaves stay drawn for three frames with
+// the complementary screen door, so those frames show both level colours (level 0 and 2) dithered
+// together and no more sky than the frames before and after; then the image is the plain tau = 400 one.
+TEST(TilesetRender, CrossFadeDissolvesACoarseningWithoutHoles) {
+    CITYLOD_REQUIRE_GL();
+    const auto dir = tilesetDir("tileset-crossfade");
+    TilesetViewOptions fine = levelView(60.0);
+    fine.crossFadeFrames = 4;
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    ASSERT_TRUE(fb.ok() && renderer.ok());
+    auto view = TilesetView::open(dir, *renderer, fine);
+    ASSERT_TRUE(view.ok()) << view.error().message;
+    ASSERT_TRUE(frameUntilSettled(**view, fb->id(), blockCamera(), greySky()));
+    // Streaming refined the view while it loaded; those switches fade too, for 4 frames at most.
+    for (int i = 0; i < 4; ++i) (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+    const TilesetFrameStats before = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+    ASSERT_EQ(before.fadingOut, 0u);
+    const auto beforePx = levelPixels(fb->readPixels());
+    const std::size_t colouredBefore = beforePx[0] + beforePx[1] + beforePx[2];
+
+    TilesetViewOptions coarse = fine;
+    coarse.lod.pixelThreshold = 400.0;
+    (*view)->setOptions(coarse);
+    std::vector<TilesetFrameStats> fade;
+    std::vector<std::array<std::size_t, kLevelPaletteSize>> px;
+    for (int i = 0; i < 200 && fade.size() < 3; ++i) {  // the root is resident (ancestors are preloaded)
+        const TilesetFrameStats s = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+        if (s.fadingOut == 0) continue;
+        fade.push_back(s);
+        px.push_back(levelPixels(fb->readPixels()));
+    }
+    ASSERT_EQ(fade.size(), 3u) << "the coarsening did not fade";
+    const TilesetFrameStats after = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+    const Image afterImage = fb->readPixels();
+    EXPECT_EQ(after.fadingOut, 0u);
+    EXPECT_EQ(after.fadingIn, 0u);
+    EXPECT_EQ(after.drawnNodes, 1u);
+    const auto afterPx = levelPixels(afterImage);
+    const std::size_t colouredAfter = afterPx[0] + afterPx[1] + afterPx[2];
+    for (std::size_t k = 0; k < fade.size(); ++k) {
+        SCOPED_TRACE("fade frame " + std::to_string(k + 1));
+        EXPECT_EQ(fade[k].fadingOut, 16u);
+        EXPECT_EQ(fade[k].fadingIn, 1u);
+        const std::size_t coloured = px[k][0] + px[k][1] + px[k][2];
+        EXPECT_GT(px[k][0], coloured / 10) << "the leaves (level 0) should still show";
+        EXPECT_GT(px[k][2], coloured / 10) << "the root (level 2) should already show";
+        EXPECT_GE(double(coloured), 0.98 * double(std::min(colouredBefore, colouredAfter))) << "a hole let the sky through";
+    }
+    // The leaves' share falls frame by frame (3/4, 1/2, 1/4 of the thresholds).
+    EXPECT_GT(px[0][0], px[1][0]);
+    EXPECT_GT(px[1][0], px[2][0]);
+    const Rendered plain = renderSettled(dir, levelView(400.0), blockCamera());
+    ASSERT_TRUE(plain.settled);
+    const ImageComparison same = compareImages(afterImage, plain.image, ImageTolerance{8, 0.0, 0.005});
+    EXPECT_TRUE(same.passed) << "after the fade the image should be the plain tau = 400 one: " << same.summary();
 }

@@ -41,6 +41,7 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
     v.stream.uploadBudgetMs = uploadBudgetMs;
     v.stream.byteBudget = static_cast<std::size_t>(memoryMiB * 1024.0 * 1024.0);
     v.stream.workerThreads = workers;
+    v.crossFadeFrames = crossFadeFrames;
     return v;
 }
 
@@ -76,6 +77,10 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
                                                "node whose bounding box lies wholly behind it is left out (never a "
                                                "hole; no culling on multisampled framebuffers)")
         ->capture_default_str();
+    app.add_option("--cross-fade", o.crossFadeFrames, "Tilesets: dissolve each LoD switch over this many frames "
+                                                      "(screen-door dither between the node that leaves and the ones "
+                                                      "that replace it; both are drawn meanwhile). 0: switches pop")
+        ->check(CLI::Range(0u, 240u))->capture_default_str();
 }
 
 bool isTilesetArgument(const std::string& argument) {

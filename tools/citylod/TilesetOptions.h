@@ -24,6 +24,7 @@ struct TilesetCliOptions {
     unsigned maxLoads = 8;
     unsigned maxDrawLevel = 65535;    // nodes above this level are always refined (LodOptions::maxDrawLevel)
     std::string occlusion = "on";     // on | off (TilesetViewOptions::occlusionCulling)
+    unsigned crossFadeFrames = 0;     // TilesetViewOptions::crossFadeFrames (0: off)
 
     Result<TilesetViewOptions> toViewOptions() const;
 };

@@ -248,6 +248,11 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         changed |= ImGui::Combo("debug", &debug, "none\0colour by level\0bounding volumes\0wireframe\0");
         ImGui::Checkbox("wireframe overlay (all views)", &wireframeOverlay);
         changed |= ImGui::Checkbox("occlusion culling", &options.occlusionCulling);
+        int fadeFrames = int(options.crossFadeFrames);
+        if (ImGui::SliderInt("cross-fade (frames)", &fadeFrames, 0, 30)) {
+            options.crossFadeFrames = std::uint32_t(std::max(fadeFrames, 0));
+            changed = true;
+        }
         if (changed) {
             options.lod.metric = metric == 0 ? LodMetric::ScreenPixels : LodMetric::ScreenSpaceError;
             options.lod.pixelThreshold = tau;
@@ -270,6 +275,8 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
                     st.render.draws, st.drawnNodes);
         if (st.render.backFacingTriangles > 0)
             ImGui::Text("facing away: %zu of them left out before drawing", st.render.backFacingTriangles);
+        if (options.crossFadeFrames > 0)
+            ImGui::Text("cross-fading: %u nodes in, %u out", st.fadingIn, st.fadingOut);
         if (options.occlusionCulling)
             ImGui::Text("occluded: %u nodes, %llu triangles (read-back %.2f ms, tests %.2f ms)", st.occludedNodes,
                         static_cast<unsigned long long>(st.occludedTriangles), st.occlusionMs, st.occlusionTestMs);

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -194,6 +195,23 @@ void printTilesetFrame(const TilesetFrameStats& s) {
                     s.occlusionTestMs);
 }
 
+// Share (0..1) of pixels whose largest RGB difference between a and b (same size) exceeds `threshold`.
+double changedPixelShare(const Image& a, const Image& b, int threshold) {
+    const std::size_t n = std::size_t(a.width) * std::size_t(a.height);
+    if (n == 0 || a.channels < 3 || b.channels < 3) return 0.0;
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t* p = a.pixels.data() + i * std::size_t(a.channels);
+        const std::uint8_t* q = b.pixels.data() + i * std::size_t(b.channels);
+        for (int c = 0; c < 3; ++c)
+            if (std::abs(int(p[c]) - int(q[c])) > threshold) {
+                ++changed;
+                break;
+            }
+    }
+    return double(changed) / double(n);
+}
+
 Result<void> runTileset(const RenderOptions& o) {
     if (o.realtime >= 0.0 && o.path.empty())
         return makeError(ErrorCode::InvalidInput, "--realtime needs --path (it plays a camera path)");
@@ -248,12 +266,14 @@ Result<void> runTileset(const RenderOptions& o) {
             if (!log) return makeError(ErrorCode::Io, o.frameLog + ": cannot write the frame log");
             std::fprintf(log, "frame,path_s,wall_ms,frame_cpu_ms,select_ms,upload_ms,triangles,draws,nodes,"
                               "resident_mib,loads_in_flight,queued,max_level,occluded_nodes,occluded_triangles,"
-                              "readback_ms,occlusion_test_ms,facing_away_triangles,index_runs\n");
+                              "readback_ms,occlusion_test_ms,facing_away_triangles,index_runs,worker_cpu_ms,fading_in,fading_out,"
+                              "changed_share\n");
         }
         struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
         // --realtime: each frame shows the camera where the path has it after the wall-clock time elapsed
         // since the first frame, as a viewer flying the path does, so streaming gets the time it would get.
         const bool realtime = o.realtime >= 0.0;
+        std::optional<Image> previousImage;
         const double playSeconds = realtime && o.realtime > 0.0 ? std::min(o.realtime, cameraPath->duration())
                                                                 : cameraPath->duration();
         const auto playStart = Clock::now();
@@ -276,6 +296,7 @@ Result<void> runTileset(const RenderOptions& o) {
             // --repeat: the held camera is timed that many times and the median kept, so one slow frame
             // on a noisy machine does not decide the camera's number.
             std::vector<double> held;
+            const double workerCpuBefore = v.streamer().workerCpuSeconds();
             for (int r = 0; r < std::max(1, o.settleEach ? o.repeat : 1); ++r) {
                 const auto t0 = Clock::now();
                 v.frame(p.drawFramebuffer(), p.framebufferSize(), cam, settings);
@@ -285,26 +306,39 @@ Result<void> runTileset(const RenderOptions& o) {
             }
             std::nth_element(held.begin(), held.begin() + std::ptrdiff_t(held.size() / 2), held.end());
             wall.push_back(held[held.size() / 2]);
+            // Decoding on the worker threads during this frame: on a machine with as many cores as
+            // llvmpipe has threads, it is CPU time the frame did not get (docs/benchmarks.md, session 10).
+            const double workerCpuMs = 1000.0 * (v.streamer().workerCpuSeconds() - workerCpuBefore);
+            // With images: the share of pixels that changed by more than 32 levels since the last frame,
+            // which is where LoD switches pop (and what --cross-fade spreads over frames); -1 without.
+            double changed = -1.0;
+            std::optional<Image> image;
+            if (!o.noImages) {
+                auto read = p.readPixels();
+                if (!read) return read.error();
+                if (previousImage && previousImage->width == read->width && previousImage->height == read->height)
+                    changed = changedPixelShare(*previousImage, *read, 32);
+                image = std::move(*read);
+            }
             if (log) {
                 const TilesetFrameStats& s = v.stats();
                 int maxLevel = 0;
                 for (int l = 0; l < kStatLevels; ++l)
                     if (s.nodesPerLevel[std::size_t(l)]) maxLevel = l;
-                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f,%zu,%zu\n", f,
+                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f,%zu,%zu,%.3f,%u,%u,%.5f\n", f,
                              t - cameraPath->startTime(), wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs,
                              s.render.triangles + s.render.backFacingTriangles, s.render.draws, s.drawnNodes,
                              double(s.residentBytes) / (1024.0 * 1024.0),
                              s.loadsInFlight, s.queued, maxLevel, s.occludedNodes,
                              static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs, s.occlusionTestMs,
-                             s.render.backFacingTriangles, s.render.runs);
+                             s.render.backFacingTriangles, s.render.runs, workerCpuMs, s.fadingIn, s.fadingOut, changed);
                 std::fflush(log);
             }
-            if (o.noImages) continue;
-            auto image = p.readPixels();
-            if (!image) return image.error();
+            if (!image) continue;
             char name[32];
             std::snprintf(name, sizeof name, "frame_%05d.png", f);
             if (auto w = writePng(outDir / name, *image); !w) return w;
+            previousImage = std::move(image);
         }
         const TimingSummary ws = summarize(wall);
         printTilesetFrame(v.stats());
@@ -467,7 +501,9 @@ Command registerRender(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--frame-log", o->frameLog,
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
-                    "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs), flushed per frame");
+                    "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs, CPU ms "
+                    "of the decoding threads during the frame, nodes fading in and out, share of pixels changed by more "
+                    "than 32 levels since the previous frame or -1 with --no-images), flushed per frame");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
         ->check(CLI::PositiveNumber)->capture_default_str();
     sub->add_option("--section", o->sections,

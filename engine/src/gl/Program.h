@@ -36,6 +36,7 @@ public:
 
     // By location (uniform(name), looked up once): for uniforms set on every draw.
     void set(GLint location, int v) const { glProgramUniform1i(id(), location, v); }
+    void set(GLint location, const glm::vec2& v) const { glProgramUniform2fv(id(), location, 1, &v.x); }
     void set(GLint location, const glm::vec4& v) const { glProgramUniform4fv(id(), location, 1, &v.x); }
     void set(GLint location, const glm::mat4& m) const { glProgramUniformMatrix4fv(id(), location, 1, GL_FALSE, &m[0][0]); }
 

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -33,12 +34,18 @@ void enableClipDistances(int count) {
     }
 }
 
-// Mesh program variants, indexed by meshVariant(): bit 0 section planes (clip distances), bit 1 fog.
-constexpr int kMeshVariants = 4;
+// Mesh program variants, indexed by meshVariant(): bit 0 section planes (clip distances), bit 1 fog,
+// bit 2 the screen door of cross-fading draws (DrawOptions::coverage below 1).
+constexpr int kMeshVariants = 8;
+constexpr int kScreenDoorBit = 4;
 constexpr int meshVariant(bool sectionPlanes, bool fog) { return (sectionPlanes ? 1 : 0) | (fog ? 2 : 0); }
-constexpr std::string_view kMeshVariantDefines[kMeshVariants] = {
-    "", "#define CITYLOD_SECTION_PLANES 1", "#define CITYLOD_FOG 1",
-    "#define CITYLOD_SECTION_PLANES 1\n#define CITYLOD_FOG 1"};
+std::string meshVariantDefines(int variant) {
+    std::string d;
+    if (variant & 1) d += "#define CITYLOD_SECTION_PLANES 1\n";
+    if (variant & 2) d += "#define CITYLOD_FOG 1\n";
+    if (variant & kScreenDoorBit) d += "#define CITYLOD_SCREEN_DOOR 1\n";
+    return d;
+}
 } // namespace
 
 struct Renderer::Impl {
@@ -47,10 +54,11 @@ struct Renderer::Impl {
     gl::Program meshVariants[kMeshVariants];
     const gl::Program* mesh = &meshVariants[0];  // this frame's variant
     struct DrawUniforms {  // locations of the uniforms set on every draw, per variant
-        GLint modelView = -1, baseColor = -1, hasTexture = -1, tint = -1;
+        GLint modelView = -1, baseColor = -1, hasTexture = -1, tint = -1, screenDoor = -1;
     };
+    int variant = 0;                    // this frame's variant without the screen-door bit
+    const gl::Program* bound = nullptr; // the variant in use (opaque or screen door)
     DrawUniforms meshDrawUniforms[kMeshVariants];
-    const DrawUniforms* drawUniforms = &meshDrawUniforms[0];
     gl::Program sky;
     glm::mat4 inverseRotationViewProjection{1.0f};  // of this frame, for the sky drawn in endFrame
     gl::Program lines;
@@ -85,13 +93,13 @@ Renderer::~Renderer() = default;
 Result<Renderer> Renderer::create() {
     Renderer r;
     for (int v = 0; v < kMeshVariants; ++v) {
-        auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"}, kMeshVariantDefines[v]);
+        auto mesh = gl::Program::fromEmbedded({"mesh.vert", "mesh.frag"}, meshVariantDefines(v));
         if (!mesh) return mesh.error();
         r.impl_->meshVariants[v] = std::move(*mesh);
         r.impl_->meshVariants[v].set("uTexture", 0);
         const gl::Program& p = r.impl_->meshVariants[v];
         r.impl_->meshDrawUniforms[v] = {p.uniform("uModelView"), p.uniform("uBaseColor"), p.uniform("uHasTexture"),
-                                        p.uniform("uTint")};
+                                        p.uniform("uTint"), p.uniform("uScreenDoor")};
     }
     auto sky = gl::Program::fromEmbedded({"sky.vert", "sky.frag"});
     if (!sky) return sky.error();
@@ -194,28 +202,33 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     glFrontFace(GL_CCW);
     glPolygonMode(GL_FRONT_AND_BACK, settings.wireframe ? GL_LINE : GL_FILL);
     const int clipCount = int(std::min<std::size_t>(settings.section.planes.size(), kMaxSectionPlanes));
-    const int variant = meshVariant(clipCount > 0, settings.fogDensity > 0.0f);
-    s.mesh = &s.meshVariants[variant];
-    s.drawUniforms = &s.meshDrawUniforms[variant];
+    s.variant = meshVariant(clipCount > 0, settings.fogDensity > 0.0f);
+    s.mesh = &s.meshVariants[s.variant];
     s.mesh->use();
-    s.mesh->set("uProjection", s.projection);
-    s.mesh->set("uSunDirection", settings.sunDirection);
+    s.bound = s.mesh;
     // The fill light comes from the side opposite the sun, level with the ground (none with the sun overhead).
     const glm::vec3 away(-settings.sunDirection.x, -settings.sunDirection.y, 0.0f);
-    s.mesh->set("uFillDirection", glm::length(away) > 1e-6f ? glm::normalize(away) : glm::vec3(0.0f));
-    s.mesh->set("uHorizonColor", settings.horizonColor);
-    s.mesh->set("uZenithColor", settings.zenithColor);
-    s.mesh->set("uFogDensity", settings.fogDensity);
-
-    // Section planes: clip distances in every geometry shader (mesh: view frame, lines: eye-relative).
     s.sectionFrame = SectionFrame{framebuffer, extent, camera.eye, s.rotationView, s.projection};
+    // The frame's uniforms go to the variant and to its screen-door twin (cross-fading draws switch to it).
+    for (const gl::Program* program : std::array<const gl::Program*, 2>{s.mesh, &s.meshVariants[s.variant | kScreenDoorBit]}) {
+        program->set("uProjection", s.projection);
+        program->set("uSunDirection", settings.sunDirection);
+        program->set("uFillDirection", glm::length(away) > 1e-6f ? glm::normalize(away) : glm::vec3(0.0f));
+        program->set("uHorizonColor", settings.horizonColor);
+        program->set("uZenithColor", settings.zenithColor);
+        program->set("uFogDensity", settings.fogDensity);
+        // Section planes: clip distances in every geometry shader (mesh: view frame, lines: eye-relative).
+        for (int k = 0; k < clipCount; ++k) {
+            const std::string name = "uClipPlanes[" + std::to_string(k) + "]";
+            program->set(name.c_str(), SectionCaps::viewPlane(s.sectionFrame, settings.section.planes[std::size_t(k)]));
+        }
+        program->set("uClipCount", clipCount);
+    }
     for (int k = 0; k < clipCount; ++k) {
         const Plane& p = settings.section.planes[std::size_t(k)];
         const std::string name = "uClipPlanes[" + std::to_string(k) + "]";
-        s.mesh->set(name.c_str(), SectionCaps::viewPlane(s.sectionFrame, p));
         s.lines.set(name.c_str(), glm::vec4(glm::vec3(p.normal), float(glm::dot(p.normal, camera.eye) + p.d)));
     }
-    s.mesh->set("uClipCount", clipCount);
     s.lines.set("uClipCount", clipCount);
     enableClipDistances(clipCount);
 }
@@ -226,6 +239,7 @@ Result<void> Renderer::drawSectionCaps(std::span<const GpuModel* const> models) 
     auto st = s.caps->draw(s.sectionFrame, s.settings.section, models);
     // Back to the state draw() expects: mesh program, all planes clipping, fill mode as configured.
     s.mesh->use();
+    s.bound = s.mesh;
     enableClipDistances(int(std::min<std::size_t>(s.settings.section.planes.size(), kMaxSectionPlanes)));
     glPolygonMode(GL_FRONT_AND_BACK, s.settings.wireframe ? GL_LINE : GL_FILL);
     if (!st) return st.error();
@@ -276,17 +290,26 @@ void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<Index
     Impl& s = *impl_;
     const auto& m = model.impl();
     const bool whole = runsPerPrimitive.empty();
-    const Impl::DrawUniforms& u = *s.drawUniforms;
-    s.mesh->set(u.tint, options.tint);
+    // Cross-fading draws use the screen-door twin of the frame's variant; opaque ones the variant itself.
+    const bool screenDoor = options.coverage < 1.0f;
+    const int variant = screenDoor ? s.variant | kScreenDoorBit : s.variant;
+    const gl::Program* program = &s.meshVariants[variant];
+    if (s.bound != program) {
+        program->use();
+        s.bound = program;
+    }
+    const Impl::DrawUniforms& u = s.meshDrawUniforms[variant];
+    program->set(u.tint, options.tint);
+    if (screenDoor) program->set(u.screenDoor, glm::vec2(std::max(options.coverage, 0.0f), options.complement ? 1.0f : 0.0f));
     for (std::size_t pi = 0; pi < m.primitives.size(); ++pi) {
         const GpuPrimitive& p = m.primitives[pi];
         if (!whole && (pi >= runsPerPrimitive.size() || runsPerPrimitive[pi].empty())) continue;
         // Camera-relative: the translation origin - eye is formed in double, then rounded once.
         const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
-        s.mesh->set(u.modelView, glm::mat4(modelView));
-        s.mesh->set(u.baseColor, p.baseColor);
+        program->set(u.modelView, glm::mat4(modelView));
+        program->set(u.baseColor, p.baseColor);
         const bool textured = s.settings.textures && p.texture >= 0;
-        s.mesh->set(u.hasTexture, textured ? 1 : 0);
+        program->set(u.hasTexture, textured ? 1 : 0);
         if (textured) m.textures[std::size_t(p.texture)].bind(0);
         if (s.settings.cullBackFaces && !p.doubleSided) glEnable(GL_CULL_FACE);
         else glDisable(GL_CULL_FACE);
@@ -365,6 +388,7 @@ void Renderer::drawLines(std::span<const glm::dvec3> segmentEnds, const glm::vec
     }
     ++s.stats.draws;
     s.mesh->use();
+    s.bound = s.mesh;
 }
 
 FrameStats Renderer::endFrame() {

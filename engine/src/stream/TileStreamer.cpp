@@ -6,6 +6,11 @@
 #include <algorithm>
 #include <chrono>
 
+#if defined(__linux__)
+#include <pthread.h>
+#include <time.h>
+#endif
+
 namespace citylod {
 
 TileStreamer::TileStreamer(std::size_t nodeCount, TileDecoder decoder, TileUploader& uploader,
@@ -25,6 +30,19 @@ TileStreamer::~TileStreamer() {
     for (auto& w : workers_) w.request_stop();
     wake_.notify_all();
     workers_.clear();  // joins
+}
+
+double TileStreamer::workerCpuSeconds() const {
+    double seconds = 0.0;
+#if defined(__linux__)
+    for (const std::jthread& w : workers_) {
+        clockid_t clock;
+        timespec ts{};
+        if (pthread_getcpuclockid(const_cast<std::jthread&>(w).native_handle(), &clock) == 0 && clock_gettime(clock, &ts) == 0)
+            seconds += double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+    }
+#endif
+    return seconds;
 }
 
 void TileStreamer::setOptions(const StreamerOptions& options) {

@@ -117,6 +117,7 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
     v->streamer_ = std::make_unique<TileStreamer>(v->tree_.nodes.size(), makeFileTileDecoder(v->tree_), v->store_->gpu,
                                                   options.stream);
     v->selection_.draw.reserve(v->tree_.nodes.size());
+    v->crossFade_.setFrames(options.crossFadeFrames);
     return v;
 }
 
@@ -127,6 +128,7 @@ void TilesetView::setOptions(const TilesetViewOptions& options) {
     if (trimDisabledByEnv_) options_.trimTextures = false;
     selector_->setOptions(options.lod);
     streamer_->setOptions(options.stream);
+    crossFade_.setFrames(options.crossFadeFrames);
 }
 
 Box3 TilesetView::bounds() const { return nodeWorldBox(lod_.nodes[lod_.root]); }
@@ -134,10 +136,14 @@ Box3 TilesetView::bounds() const { return nodeWorldBox(lod_.nodes[lod_.root]); }
 void TilesetView::drawNode(std::uint32_t n) {
     const GpuModel* model = store_->gpu.model(n);
     if (!model) return;  // cannot happen: drawn nodes are resident (kept for safety)
-    const int level = lod_.nodes[n].level;
+    renderer_->draw(*model, drawOptions(n));
+}
+
+DrawOptions TilesetView::drawOptions(std::uint32_t n) const {
     DrawOptions d;
-    if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(level), options_.levelTintStrength);
-    renderer_->draw(*model, d);
+    if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(lod_.nodes[n].level), options_.levelTintStrength);
+    d.coverage = crossFade_.coverage(n);
+    return d;
 }
 
 bool TilesetView::nodeMayBeVisible(std::uint32_t n) const {
@@ -167,9 +173,7 @@ std::uint64_t TilesetView::drawLeaves(std::uint32_t n, std::span<const std::uint
         appendLeafRuns(tree, leaves, p, runScratch_[p]);
         for (const IndexRun& r : runScratch_[p]) indices += r.count;
     }
-    DrawOptions d;
-    if (options_.debug == DebugView::Level) d.tint = glm::vec4(levelColor(lod_.nodes[n].level), options_.levelTintStrength);
-    renderer_->drawRuns(*model, runScratch_, d);
+    renderer_->drawRuns(*model, runScratch_, drawOptions(n));
     return indices / 3;
 }
 
@@ -313,7 +317,14 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     updateTextureBound(view);
     selector_->select(view, streamer_->residency(), streamer_->loadsInFlight(), selection_);
     st.selectMs = msSince(selectStart);
-    streamer_->request(selection_.loads, selection_.draw);
+    crossFade_.update(lod_, selection_.draw, [this](std::uint32_t n) { return store_->gpu.model(n) != nullptr; });
+    if (crossFade_.fadingOut().empty()) {
+        streamer_->request(selection_.loads, selection_.draw);
+    } else {  // what fades out is drawn too, so it must not be evicted
+        keepResident_.assign(selection_.draw.begin(), selection_.draw.end());
+        for (const FadingNode& f : crossFade_.fadingOut()) keepResident_.push_back(f.node);
+        streamer_->request(selection_.loads, keepResident_);
+    }
 
     RenderSettings rs = settings;
     if (options_.debug == DebugView::Wireframe) rs.wireframe = true;
@@ -327,6 +338,16 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     }
     std::sort(drawOrder_.begin(), drawOrder_.end());
     drawSelection(st);
+    st.fadingIn = crossFade_.fadingIn();
+    st.fadingOut = static_cast<std::uint32_t>(crossFade_.fadingOut().size());
+    for (const FadingNode& f : crossFade_.fadingOut()) {
+        const GpuModel* model = store_->gpu.model(f.node);
+        if (!model) continue;
+        DrawOptions d = drawOptions(f.node);
+        d.coverage = f.coverage;
+        d.complement = true;
+        renderer_->draw(*model, d);
+    }
     if (settings.section.active() && settings.section.caps) {
         drawnModels_.clear();
         for (std::uint32_t n : selection_.draw)

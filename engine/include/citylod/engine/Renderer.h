@@ -49,6 +49,11 @@ struct FrameStats {
 // (texture times base colour) before lighting, so shading stays visible (colour-by-level view).
 struct DrawOptions {
     glm::vec4 tint{0.0f};
+    // Screen-door cross-fade (CrossFade.h): below 1 the draw keeps only the pixels whose 4x4 Bayer
+    // threshold b in (0, 1) is below coverage (or, with complement, at least 1 - coverage), so a node
+    // fading in and one fading out with coverages summing to 1 share every pixel between them.
+    float coverage = 1.0f;
+    bool complement = false;
 };
 
 // A scene in GPU memory: one vertex array per primitive, textures with full mip chains.

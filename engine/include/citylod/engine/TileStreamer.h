@@ -125,6 +125,11 @@ public:
     // One message per failed node, in the order they failed.
     const std::vector<std::string>& failures() const { return failures_; }
 
+    // CPU time the worker threads have used since they started, in seconds (their thread CPU clocks, read
+    // now: a decode in progress counts as far as it got). 0 where the platform has no thread CPU clocks.
+    // The difference over a frame is what decoding took from the cores that frame (frame logs).
+    double workerCpuSeconds() const;
+
     void setOptions(const StreamerOptions& options);  // budgets only; the worker count is fixed
     const StreamerOptions& options() const { return options_; }
 

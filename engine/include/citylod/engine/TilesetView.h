@@ -19,6 +19,10 @@
 //      framebuffers are not read: no culling.
 //      The read-back is a sync point, so when a frame's test hides under a tenth of the draw set's
 //      triangles the next 15 frames are drawn in one pass without it, then the view is probed again.
+//      With TilesetViewOptions::crossFadeFrames > 0 (off by default), a switch between a node and its
+//      relatives is dissolved over that many frames (CrossFade.h): the nodes that left are drawn after
+//      the draw set with the complementary screen door, and kept resident (passed to the streamer as
+//      drawn) until their fade ends.
 //   4. TileStreamer::beginFrame  - finished decodes are uploaded within the time budget (render thread),
 //      after the frame's draws went to the rasterizer, so on llvmpipe the copies overlap its raster
 //      threads; they are drawn from the next frame on. settled() still describes the selection drawn.
@@ -39,6 +43,7 @@
 #include "citylod/core/Result.h"
 #include "citylod/core/Tileset.h"
 #include "citylod/engine/CameraPath.h"
+#include "citylod/engine/CrossFade.h"
 #include "citylod/engine/LodSelector.h"
 #include "citylod/engine/OcclusionBuffer.h"
 #include "citylod/engine/Renderer.h"
@@ -69,6 +74,8 @@ struct TilesetViewOptions {
     float levelTintStrength = 0.7f;  // share of the albedo the level colour replaces (DebugView::Level)
     bool occlusionCulling = true;    // two-pass depth occlusion culling (see the top of this file)
     bool trimTextures = true;        // texture levels by screen need (see the top of this file)
+    // Dithered cross-fade of LoD switches over this many frames (CrossFade.h); 0: switches pop (default).
+    std::uint32_t crossFadeFrames = 0;
 };
 
 constexpr int kStatLevels = 16;  // nodesPerLevel entries; deeper levels count in the last one
@@ -92,6 +99,8 @@ struct TilesetFrameStats {
     std::uint64_t occludedTriangles = 0;  // of the draw set, not drawn: hidden nodes and hidden leaves of drawn ones
     double occlusionMs = 0.0;             // depth read-back (waiting for the GPU to finish pass a) and pyramid
     double occlusionTestMs = 0.0;         // box tests of the draw set
+    std::uint32_t fadingIn = 0;           // drawn nodes still fading in (crossFadeFrames > 0)
+    std::uint32_t fadingOut = 0;          // nodes that left the draw set, drawn fading out
 };
 
 class TilesetView {
@@ -127,6 +136,7 @@ private:
     struct Store;
     void drawSelection(TilesetFrameStats& st);  // drawOrder_, with occlusion culling
     void drawNode(std::uint32_t node);
+    DrawOptions drawOptions(std::uint32_t node) const;  // debug tint and cross-fade coverage
     bool nodeMayBeVisible(std::uint32_t node) const;  // against occlusion_
     // Occlusion culling leaf by leaf of a tile's occludee tree (OccludeeTree.h):
     bool leafSeenLastFrame(std::uint32_t node, std::uint32_t leaf) const;
@@ -159,6 +169,8 @@ private:
     std::vector<std::uint32_t> refreshScratch_, staleScratch_;
     std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
+    CrossFade crossFade_;
+    std::vector<std::uint32_t> keepResident_;  // draw set and fading-out nodes, for the streamer
     // One-pass frames after a probe that hid < 10 %: 15, doubled after each further such probe up to 120
     // (an open view far above the roofs, where every probe only costs its read-back), back to 15 once a
     // probe hides enough.
