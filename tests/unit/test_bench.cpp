@@ -83,6 +83,13 @@ TEST(BenchImageMetrics, MaeAndShareByHand) {
     Image c = makeImage(10, 10, 4, 0);
     c.at(0, 0)[1] = 16;
     EXPECT_DOUBLE_EQ(compareImages(a, c, 16)->shareOverTolerance, 0.0);
+    // pixelDifference is the same per-pixel part without SSIM (left at 1), and refuses other sizes.
+    auto p = pixelDifference(a, b, 16);
+    ASSERT_TRUE(p.ok());
+    EXPECT_NEAR(p->meanAbsoluteError, 2.55, 1e-12);
+    EXPECT_DOUBLE_EQ(p->shareOverTolerance, 0.01);
+    EXPECT_DOUBLE_EQ(p->ssim, 1.0);
+    EXPECT_FALSE(pixelDifference(a, makeImage(10, 9, 4, 0), 16).ok());
 }
 
 TEST(BenchImageMetrics, ConstantImagesOfDifferentBrightness) {

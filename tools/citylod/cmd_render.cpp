@@ -15,6 +15,7 @@
 #include "citylod/engine/SectionGizmo.h"
 #include "citylod/engine/Stats.h"
 #include "citylod/engine/TilesetView.h"
+#include "citylod/engine/bench/ImageMetrics.h"
 
 #include <epoxy/gl.h>
 #include <spdlog/spdlog.h>
@@ -22,7 +23,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -195,23 +195,6 @@ void printTilesetFrame(const TilesetFrameStats& s) {
                     s.occlusionTestMs);
 }
 
-// Share (0..1) of pixels whose largest RGB difference between a and b (same size) exceeds `threshold`.
-double changedPixelShare(const Image& a, const Image& b, int threshold) {
-    const std::size_t n = std::size_t(a.width) * std::size_t(a.height);
-    if (n == 0 || a.channels < 3 || b.channels < 3) return 0.0;
-    std::size_t changed = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t* p = a.pixels.data() + i * std::size_t(a.channels);
-        const std::uint8_t* q = b.pixels.data() + i * std::size_t(b.channels);
-        for (int c = 0; c < 3; ++c)
-            if (std::abs(int(p[c]) - int(q[c])) > threshold) {
-                ++changed;
-                break;
-            }
-    }
-    return double(changed) / double(n);
-}
-
 Result<void> runTileset(const RenderOptions& o) {
     if (o.realtime >= 0.0 && o.path.empty())
         return makeError(ErrorCode::InvalidInput, "--realtime needs --path (it plays a camera path)");
@@ -316,8 +299,8 @@ Result<void> runTileset(const RenderOptions& o) {
             if (!o.noImages) {
                 auto read = p.readPixels();
                 if (!read) return read.error();
-                if (previousImage && previousImage->width == read->width && previousImage->height == read->height)
-                    changed = changedPixelShare(*previousImage, *read, 32);
+                if (previousImage)
+                    if (auto d = bench::pixelDifference(*previousImage, *read, 32)) changed = d->shareOverTolerance;
                 image = std::move(*read);
             }
             if (log) {

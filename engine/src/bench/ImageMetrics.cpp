@@ -99,12 +99,18 @@ double ssimLuma(const std::vector<float>& a, const std::vector<float>& b, int w,
 }
 
 Result<ImageDifference> compareImages(const Image& a, const Image& b, int tolerance) {
+    auto d = pixelDifference(a, b, tolerance);
+    if (d && !a.empty()) d->ssim = ssimLuma(lumaOf(a), lumaOf(b), a.width, a.height);
+    return d;
+}
+
+Result<ImageDifference> pixelDifference(const Image& a, const Image& b, int tolerance) {
     if (a.width != b.width || a.height != b.height)
-        return makeError(ErrorCode::InvalidInput, "compareImages: sizes differ (" + std::to_string(a.width) + "x" +
+        return makeError(ErrorCode::InvalidInput, "image difference: sizes differ (" + std::to_string(a.width) + "x" +
                                                       std::to_string(a.height) + " vs " + std::to_string(b.width) + "x" +
                                                       std::to_string(b.height) + ")");
     if (a.channels < 3 || b.channels < 3)
-        return makeError(ErrorCode::InvalidInput, "compareImages: RGB or RGBA images expected");
+        return makeError(ErrorCode::InvalidInput, "image difference: RGB or RGBA images expected");
     ImageDifference d;
     if (a.empty()) return d;
     double abs = 0.0;
@@ -124,7 +130,6 @@ Result<ImageDifference> compareImages(const Image& a, const Image& b, int tolera
     const double pixels = double(a.width) * a.height;
     d.meanAbsoluteError = abs / (3.0 * pixels);
     d.shareOverTolerance = double(over) / pixels;
-    d.ssim = ssimLuma(lumaOf(a), lumaOf(b), a.width, a.height);
     return d;
 }
 

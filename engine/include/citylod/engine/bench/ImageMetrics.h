@@ -23,6 +23,9 @@ struct ImageDifference {
 // Both images need the same size and at least 3 channels (RGB or RGBA; alpha is ignored). tolerance is in
 // 0..255. Errors (InvalidInput) name the sizes that differ.
 Result<ImageDifference> compareImages(const Image& a, const Image& b, int tolerance);
+// The per-pixel part of compareImages (mean absolute error and share over the tolerance), without SSIM:
+// cheap enough for every frame of a sequence (`citylod render --frame-log`'s changed_share). ssim stays 1.
+Result<ImageDifference> pixelDifference(const Image& a, const Image& b, int tolerance);
 
 // Mean SSIM of two single-channel luma planes of width x height (row-major). Sizes must agree.
 double ssimLuma(const std::vector<float>& a, const std::vector<float>& b, int width, int height);
