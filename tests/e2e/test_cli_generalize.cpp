@@ -6,11 +6,15 @@
 #include "ImageCompare.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <set>
 #include <sstream>
 
 using namespace citylod::test;
@@ -98,4 +102,36 @@ TEST(CliGeneralize, RoofOperatorAtLevelOneAndDrawnAtThatLevel) {
     EXPECT_NE(shot.out.find("level 1:"), std::string::npos) << shot.out;
     EXPECT_EQ(shot.out.find("level 2:"), std::string::npos) << shot.out;
     EXPECT_EQ(shot.out.find("level 3:"), std::string::npos) << shot.out;
+}
+
+TEST(CliGeneralize, AggregateFromLevelTwoUpReachesEveryUpperLevelAndPassesTheValidator) {
+    // `level2+=aggregate:3` puts the footprint aggregation on level 2 and every level above it (the tile
+    // writer records "aggregate:3" for each), level 1 keeps the default; the prisms get the children's
+    // projected textures and must still be valid glTF.
+    const fs::path in = inputDir() / "in", out = inputDir() / "aggregate";
+    auto r = runProcess({citylodExe(), "build", (in / "city.json").string(), "--roads", (in / "roads.geojson").string(), "--out",
+                         out.string(), "--leaf-texels", "4096", "--operator", "level2+=aggregate:3"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(out / "tileset.json");
+    const auto tileset = nlohmann::json::parse(f, nullptr, false);
+    ASSERT_FALSE(tileset.is_discarded());
+    std::map<int, std::set<std::string>> operatorsByLevel;
+    std::function<void(const nlohmann::json&)> walk = [&](const nlohmann::json& tile) {
+        if (tile.contains("extras") && tile["extras"].contains("citylod")) {
+            const auto& e = tile["extras"]["citylod"];
+            if (e.contains("level") && e.contains("operator"))
+                operatorsByLevel[e["level"].get<int>()].insert(e["operator"].get<std::string>());
+        }
+        if (tile.contains("children"))
+            for (const auto& c : tile["children"]) walk(c);
+    };
+    walk(tileset["root"]);
+    ASSERT_GE(operatorsByLevel.size(), 3u);  // leaves, level 1 and at least level 2
+    EXPECT_EQ(operatorsByLevel[1], std::set<std::string>{"conflate+qem"});
+    for (const auto& [level, names] : operatorsByLevel)
+        if (level >= 2) EXPECT_EQ(names, std::set<std::string>{"aggregate:3"}) << "level " << level;
+    const GlbValidation v = validateGlbFolder((out / "tiles").string());
+    if (!v.skipReason.empty()) GTEST_SKIP() << v.skipReason;
+    EXPECT_EQ(v.result.exitCode, 0) << v.result.out << v.result.err;
+    EXPECT_NE(v.result.out.find("invalid 0"), std::string::npos) << v.result.out;
 }

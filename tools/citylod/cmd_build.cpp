@@ -147,6 +147,7 @@ Result<void> run(const BuildCliOptions& o) {
         context.clustering = &*clustering;
         context.projectTextures = o.generalizedAppearance == "projected";
         if (taxonomy) context.taxonomy = &*taxonomy;
+        context.tau = o.tau;
         auto ops = parseOperatorPolicy(o.operators, bo.hlod, context);
         if (!ops) return ops.error();
         bo.hlod.operators = std::move(*ops);
@@ -276,11 +277,14 @@ Command registerBuild(CLI::App& app) {
                                                      "UVs are baked, which multiplies texels)")
         ->check(CLI::Range(std::size_t(16), std::size_t(1) << 26))->capture_default_str();
     sub->add_option("--jpeg-quality", o->jpegQuality, "JPEG quality of the atlases")->check(CLI::Range(1, 100))->capture_default_str();
-    sub->add_option("--operator", o->operators, "Generalization operator per level, e.g. level2=morphology,level3=hull: "
+    sub->add_option("--operator", o->operators, "Generalization operator per level, e.g. level2=morphology,level3=hull (one entry may be "
+                                                "levelN+=op: level N and every level above it): "
                                                 "conflate+qem (the default), morphology[:t] (closing by a cube of t metres, "
                                                 "default 2^(level-1)), voxel[:t] (voxelize, close/open, blur, iso-surface), hull (convex hull "
                                                 "per building), cellblock (road cell extruded "
-                                                "at the mean height, outliers apart), roof[:g] (per building: facade planes, "
+                                                "at the mean height, outliers apart), aggregate[:p] (neighbouring buildings of similar height "
+                                                "merged into one prism over their footprints closed by p pixels at the node's "
+                                                "largest display size, default 1), roof[:g] (per building: facade planes, "
                                                 "cell decomposition and roof primitives, g default 2^level m), "
                                                 "semantic[:t] (closed parts of one material closer than t metres merged, "
                                                 "closed by E(t), QEM, named by the taxonomy's lowest common ancestor; t "

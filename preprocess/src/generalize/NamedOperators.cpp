@@ -4,6 +4,7 @@
 #include "citylod/preprocess/Generalize.h"
 #include "citylod/preprocess/Simplify.h"
 
+#include "generalize/AggregateOperator.h"
 #include "generalize/CellBlockOperator.h"
 #include "generalize/RoofPrimitives.h"
 #include "generalize/SemanticOperator.h"
@@ -138,6 +139,17 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
         if (!context.clustering) return specError(spec, "cellblock needs the clustering (road cells and building facts)");
         return generalize::cellBlockOperator(context, options);
     }
+    if (name == "aggregate") {
+        double p = 1.0;
+        if (!parameter.empty()) {
+            char* end = nullptr;
+            p = std::strtod(parameter.c_str(), &end);
+            if (end == parameter.c_str() || *end != '\0' || !(p > 0.0) || !std::isfinite(p))
+                return specError(spec, "aggregate's closing distance must be a positive number of pixels, e.g. aggregate:1.5");
+        }
+        if (!context.clustering) return specError(spec, "aggregate needs the clustering (footprints, heights and landmarks)");
+        return generalize::aggregateOperator(context, options, p);
+    }
     if (name == "roof") {
         double g = std::ldexp(1.0, std::max(1, level));
         if (!parameter.empty()) {
@@ -158,7 +170,7 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
         }
         return generalize::semanticOperator(t, context.taxonomy ? *context.taxonomy : defaultTaxonomy(), options);
     }
-    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, roof[:g], semantic[:t])");
+    return specError(spec, "unknown operator '" + name + "' (conflate+qem, morphology[:t], voxel[:t], hull, cellblock, aggregate[:p], roof[:g], semantic[:t])");
 }
 
 } // namespace
@@ -166,7 +178,10 @@ Result<Operator> makeBareOperator(const std::string& spec, int level, const Hlod
 Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
                                    const GeneralizeContext& context) {
     auto op = makeBareOperator(spec, level, options, context);
-    if (!op || !context.projectTextures || op->name == defaultOperator(options).name) return op;
+    // The default keeps its children's textures; `aggregate` projects onto its prisms itself, before it
+    // appends its landmarks (which keep their own textures).
+    if (!op || !context.projectTextures || op->name == defaultOperator(options).name || op->name.rfind("aggregate:", 0) == 0)
+        return op;
     // Every generalizing operator's output takes its appearance from the children it replaces.
     op->apply = [inner = std::move(op->apply)](const OperatorInput& in) -> Result<NodeMesh> {
         auto mesh = inner(in);
@@ -179,6 +194,9 @@ Result<Operator> makeNamedOperator(const std::string& spec, int level, const Hlo
 Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, const HlodOptions& options,
                                                     const GeneralizeContext& context) {
     std::map<int, Operator> ops;
+    std::map<int, std::string> upward;  // "levelN+=op": from level N to the top, unless a level is named alone
+    // The top level: the clustering's, when known (so an upward entry builds one operator per real level).
+    const int top = context.clustering && context.clustering->tree.levels > 0 ? context.clustering->tree.levels - 1 : 64;
     std::size_t start = 0;
     while (start <= policy.size()) {
         const std::size_t comma = std::min(policy.find(',', start), policy.size());
@@ -189,17 +207,39 @@ Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, c
             return policyError(policy, "empty entry");
         }
         const auto eq = entry.find('=');
-        if (eq == std::string::npos) return policyError(entry, "expected levelN=operator");
+        if (eq == std::string::npos) return policyError(entry, "expected levelN=operator or levelN+=operator");
         std::string levelText = entry.substr(0, eq);
         if (levelText.rfind("level", 0) == 0) levelText = levelText.substr(5);
+        const bool up = !levelText.empty() && levelText.back() == '+';
+        if (up) levelText.pop_back();
         char* end = nullptr;
         const long level = std::strtol(levelText.c_str(), &end, 10);
         if (levelText.empty() || *end != '\0' || level < 1 || level > 64)
             return policyError(entry, "the level must be an integer >= 1 (level 0 are the buildings themselves)");
+        if (up) {
+            if (!upward.empty()) return policyError(entry, "only one levelN+ entry is allowed");
+            upward.emplace(int(level), entry.substr(eq + 1));
+            continue;
+        }
         if (ops.count(int(level))) return policyError(entry, "level " + std::to_string(level) + " is given twice");
         auto op = makeNamedOperator(entry.substr(eq + 1), int(level), options, context);
         if (!op) return policyError(entry, op.error().message);
         ops.emplace(int(level), std::move(*op));
+    }
+    for (const auto& [from, spec] : upward) {
+        // Checked once even when the tree has no level at or above `from`.
+        auto first = makeNamedOperator(spec, from, options, context);
+        if (!first) return policyError("level" + std::to_string(from) + "+=" + spec, first.error().message);
+        for (int level = from; level <= std::max(from, top); ++level) {
+            if (ops.count(level)) continue;
+            if (level == from) {
+                ops.emplace(level, std::move(*first));
+                continue;
+            }
+            auto op = makeNamedOperator(spec, level, options, context);
+            if (!op) return policyError("level" + std::to_string(from) + "+=" + spec, op.error().message);
+            ops.emplace(level, std::move(*op));
+        }
     }
     return ops;
 }

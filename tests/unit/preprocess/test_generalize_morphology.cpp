@@ -218,6 +218,40 @@ TEST(NamedOperators, PolicyParsesAndRejects) {
     }
 }
 
+TEST(NamedOperators, UpwardEntryCoversEveryLevelFromItsOwnExceptNamedOnes) {
+    // "level3+=hull" without a clustering reaches level 64; level 5 named alone keeps its own operator
+    // whichever comes first in the text.
+    HlodOptions ho;
+    auto ok = parseOperatorPolicy("level5=morphology,level3+=hull", ho);
+    ASSERT_TRUE(ok.ok()) << ok.error().message;
+    EXPECT_EQ(ok->count(2), 0u);
+    EXPECT_EQ(ok->at(3).name, "hull");
+    EXPECT_EQ(ok->at(4).name, "hull");
+    EXPECT_EQ(ok->at(5).name, "morphology:16");
+    EXPECT_EQ(ok->at(64).name, "hull");
+    EXPECT_EQ(ok->size(), 62u);
+    // With a clustering the range ends at its top level.
+    ClusteringResult clustering;
+    clustering.tree.levels = 5;  // levels 0..4
+    GeneralizeContext context;
+    context.clustering = &clustering;
+    auto capped = parseOperatorPolicy("3+=hull", ho, context);
+    ASSERT_TRUE(capped.ok());
+    EXPECT_EQ(capped->size(), 2u);
+    EXPECT_EQ(capped->rbegin()->first, 4);
+    for (const char* bad : {"level3+=blur", "level2+=hull,level4+=hull", "level+=hull", "level3++=hull", "level3+=aggregate"}) {
+        auto r = parseOperatorPolicy(bad, ho);
+        EXPECT_FALSE(r.ok()) << bad;
+    }
+    // aggregate names what it lacks without the clustering, and its parameter is pixels.
+    auto noFacts = parseOperatorPolicy("level3=aggregate", ho);
+    ASSERT_FALSE(noFacts.ok());
+    EXPECT_NE(noFacts.error().message.find("clustering"), std::string::npos);
+    auto badPixels = parseOperatorPolicy("level3=aggregate:0", ho, context);
+    ASSERT_FALSE(badPixels.ok());
+    EXPECT_NE(badPixels.error().message.find("pixels"), std::string::npos);
+}
+
 TEST(NamedOperators, MorphologyOperatorMergesNearBuildingsIntoOneClosedMesh) {
     // Two boxes 0.5 m apart under a level-2 node: the level's t = 2 m closes the gap; the operator's output
     // is one closed solid that fits the budget (0.5 x 24 children triangles = 12, the box's 12).

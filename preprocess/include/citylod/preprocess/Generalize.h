@@ -249,6 +249,62 @@ Result<CellBlockResult> cellBlock(const FootprintPolygon& cell, std::span<const 
                                   std::span<const CellBlockBuilding> buildings, const CellBlockOptions& options = {});
 
 // ---------------------------------------------------------------------------------------------------
+// Footprint aggregation: neighbouring buildings of similar height become one prism over the closing of
+// their footprints, the 2D route to 3D building groups (He et al., ref. [21] of seed 002, which turns the
+// 3D generalization of a group into one of its footprints; the grouping is seed 002 §3.5's Gestalt
+// proximity and similarity, the height rule seed 001 §21.3.1.2's area-weighted mean). Where per-building
+// simplification stops at a box per building, this goes below it: a row of ten 12-triangle boxes becomes
+// one prism of a few dozen triangles.
+//   1. pairs: two buildings are neighbours when their footprints are at most `distance` apart (exact
+//      polygon distance, 0 when they overlap or touch), or the caller's pairs (the proximity graph)
+//   2. groups: pairs in order of increasing gap join their groups (union-find) as long as the heights of
+//      the joined group span at most max(distance, heightTolerance × its tallest height), so a tower never
+//      joins the houses beside it, and a chain of small height steps cannot drift from 5 m to 20 m
+//   3. outline: the union of the group's footprints closed by `distance` (offset by +distance/2, union,
+//      offset by -distance/2, mitred corners): gaps and notches narrower than `distance` are filled,
+//      nothing is removed; then every ring is simplified by Douglas–Peucker within `tolerance` (a ring
+//      that would lose more than half its area stays as it was) and cleaned by a union
+//   4. prism: from the group's lowest ground up to the area-weighted mean of its members' tops
+// Landmarks and buildings without a footprint are returned in `apart` for the caller to keep.
+struct AggregateBuilding {
+    int building = -1;                       // caller's id (returned in groups and apart)
+    std::vector<FootprintPolygon> footprint; // outers counter-clockwise, holes clockwise (BuildingFacts)
+    double groundZ = 0.0;
+    double height = 0.0;                     // metres above groundZ
+    bool landmark = false;
+};
+
+// A neighbour pair given by the caller (indices into the buildings span, gap in metres), e.g. from the
+// proximity graph (ProximityGraph.h), which already knows the gaps and never bridges a road.
+struct AggregatePair {
+    std::size_t a = 0, b = 0;
+    double gap = 0.0;
+};
+
+struct AggregateOptions {
+    double distance = 2.0;          // metres (> 0): gaps narrower than this are closed
+    double tolerance = -1.0;        // metres: Douglas–Peucker tolerance of the outlines; < 0: distance / 2
+    double heightTolerance = 0.25;  // share of a group's tallest height its heights may span (>= 0)
+};
+
+struct AggregateResult {
+    // Closed, consistently oriented prisms with Roof / Wall / Ground semantics and flat class colours. Each
+    // group's triangles carry the feature id of its member with the largest footprint.
+    NodeMesh mesh;
+    std::vector<std::vector<int>> groups;  // the members of each group that produced a prism, largest first
+    std::vector<int> apart;                // landmarks and buildings without a usable footprint
+};
+
+// Step 1 finds the pairs itself: a sweep over the footprints' boxes, exact distances for boxes within
+// `distance` (cost grows with the buildings each box meets within `distance`: fine for a block, not for a
+// whole district at a large distance). With `pairs` it uses those instead (pairs with a gap above
+// `distance`, out-of-range or self pairs are ignored). Then one Clipper offset and union per group.
+// InvalidInput when distance is not a positive finite number or heightTolerance is negative.
+Result<AggregateResult> aggregateFootprints(std::span<const AggregateBuilding> buildings, const AggregateOptions& options = {});
+Result<AggregateResult> aggregateFootprints(std::span<const AggregateBuilding> buildings, std::span<const AggregatePair> pairs,
+                                            const AggregateOptions& options = {});
+
+// ---------------------------------------------------------------------------------------------------
 // Roof primitives (seed 003, Kada: cell decomposition and primitive instancing) for single buildings:
 //   1. facade planes (§4.3): wall elements (coplanar facade triangles) are merged greedily into buffers
 //      no thicker than the generalisation distance g; each buffer gives the averaged plane of its parallel
@@ -390,6 +446,11 @@ Result<RoofGeneralization> roofPrimitiveGeneralize(const NodeMesh& building, con
 //   roof[:g]          roof primitives per building (roofPrimitiveGeneralize, feature ids split the children's
 //                     union into buildings), g default 2^level m; a building whose result is not closed keeps
 //                     its input triangles
+//   aggregate[:p]     footprint aggregation (aggregateFootprints) of the node's buildings, closing distance
+//                     p pixels at the node's largest display size: p · (diagonal of the buildings' box) /
+//                     (tau · (1 + hysteresis)), p default 1, so only gaps below about a pixel close; needs
+//                     the clustering (footprints, heights, landmarks); landmarks stay apart as their own
+//                     QEM-simplified meshes; the pixel bound (maxNodeTriangles) applies as in conflate+qem
 //   semantic[:t]      semantic merging (semanticGeneralize) of the children's union, t default 2^(level-1) m;
 //                     material = the CityModel material of each building's walls (largest wall area; its wall
 //                     texture when it has none), taxonomy GeneralizeContext::taxonomy or defaultTaxonomy()
@@ -401,12 +462,19 @@ struct GeneralizeContext {
     bool projectTextures = true;
     // Taxonomy of the `semantic` operator (copied into it); null: defaultTaxonomy().
     const Taxonomy* taxonomy = nullptr;
+    // The runtime's pixel threshold the tree is built for (projected diameter, px) and its hysteresis: a
+    // node is drawn at most tau·(1 + hysteresis) pixels across, which sets what a pixel is worth there
+    // (the `aggregate` operator's closing distance). `citylod build --tau`.
+    double tau = 120.0;
+    double hysteresis = 0.1;
 };
 Result<Operator> makeNamedOperator(const std::string& spec, int level, const HlodOptions& options,
                                    const GeneralizeContext& context = {});
 
 // Parses a level policy "level2=morphology,level3=hull:..." (also "2=morphology") into operators by level.
-// Errors name the entry and the reason (InvalidInput).
+// One entry may be "levelN+=op": op on level N and every level above it up to the clustering's top level
+// (up to 64 without a clustering), except levels the policy names alone. Errors name the entry and the
+// reason (InvalidInput).
 Result<std::map<int, Operator>> parseOperatorPolicy(const std::string& policy, const HlodOptions& options,
                                                     const GeneralizeContext& context = {});
 
