@@ -7,6 +7,7 @@
 #include "citylod/core/Image.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -146,4 +147,86 @@ TEST(Cli, ViewUnderXvfbTakesAScreenshot) {
         for (int x = 0; x < img->width; ++x)
             if (img->at(x, y)[1] > img->at(x, y)[0] + 20 && img->at(x, y)[1] > img->at(x, y)[2] + 20) ++green;
     EXPECT_GT(green, 100);
+}
+
+namespace {
+// A w x h RGBA image of one grey, optionally with a square of another value.
+Image greyImage(int w, int h, std::uint8_t grey) { return makeImage(w, h, 4, grey); }
+void fill(Image& img, int x0, int y0, int size, std::uint8_t value) {
+    for (int y = y0; y < y0 + size; ++y)
+        for (int x = x0; x < x0 + size; ++x)
+            for (int c = 0; c < 3; ++c) img.pixels[(std::size_t(y) * std::size_t(img.width) + std::size_t(x)) * 4 + std::size_t(c)] = value;
+}
+nlohmann::json compareJson(const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"compare"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.push_back("--json");
+    auto r = runCitylod(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return r.exitCode == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+} // namespace
+
+TEST(Cli, CompareMeasuresWhatChangedAndTheScaleForgivesPixelDetail) {
+    const fs::path dir = fs::path(testOutputDir()) / "compare";
+    fs::create_directories(dir);
+    // Reference: 64 x 64 grey 128. "block": the same with a 16 x 16 white square, aligned to 4-pixel blocks:
+    // 256 of 4096 pixels (6.25 %) differ by 127 in R, G and B, so the mean absolute error over pixels and
+    // channels is 127 · 256 / 4096 = 7.9375, and box-averaging by 4 keeps both numbers (the square stays
+    // whole blocks). "checker": every pixel black or white in a checkerboard: all pixels differ by 127.5
+    // on average at full resolution, but every 4 x 4 block averages to 127.5, i.e. the reference's grey
+    // within rounding, so at --scale 4 no pixel is over the tolerance and the error is at most 1.
+    Image reference = greyImage(64, 64, 128), block = reference, checker = reference;
+    fill(block, 16, 16, 16, 255);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) fill(checker, x, y, 1, (x + y) % 2 ? 255 : 0);
+    const std::string ref = (dir / "ref.png").string(), blk = (dir / "block.png").string(), chk = (dir / "checker.png").string();
+    ASSERT_TRUE(writePng(ref, reference).ok());
+    ASSERT_TRUE(writePng(blk, block).ok());
+    ASSERT_TRUE(writePng(chk, checker).ok());
+
+    const auto same = compareJson({ref, ref});
+    EXPECT_DOUBLE_EQ(same.value("ssim", 0.0), 1.0);
+    EXPECT_DOUBLE_EQ(same.value("mean_absolute_error", -1.0), 0.0);
+
+    const auto b1 = compareJson({ref, blk});
+    EXPECT_NEAR(b1.value("share_over_tolerance", 0.0), 0.0625, 1e-9);
+    EXPECT_NEAR(b1.value("mean_absolute_error", 0.0), 7.9375, 1e-6);
+    EXPECT_LT(b1.value("ssim", 1.0), 0.99);
+    const auto b4 = compareJson({ref, blk, "--scale", "4"});
+    EXPECT_EQ(b4.value("width", 0), 16);
+    EXPECT_NEAR(b4.value("share_over_tolerance", 0.0), 0.0625, 1e-9);
+    EXPECT_NEAR(b4.value("mean_absolute_error", 0.0), 7.9375, 1e-6);
+
+    const auto c1 = compareJson({ref, chk});
+    EXPECT_NEAR(c1.value("share_over_tolerance", 0.0), 1.0, 1e-9);
+    EXPECT_GT(c1.value("mean_absolute_error", 0.0), 127.0);
+    const auto c4 = compareJson({ref, chk, "--scale", "4"});
+    EXPECT_DOUBLE_EQ(c4.value("share_over_tolerance", 1.0), 0.0);
+    EXPECT_LE(c4.value("mean_absolute_error", 9.0), 1.0);
+    EXPECT_GT(c4.value("ssim", 0.0), 0.99);
+
+    // The heat map: black where the pictures agree, bright inside the square.
+    const fs::path heat = dir / "heat.png";
+    fs::remove(heat);
+    auto r = runCitylod({"compare", ref, blk, "--heatmap", heat.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("SSIM"), std::string::npos) << r.out;
+    auto img = loadImage(heat, 4);
+    ASSERT_TRUE(img.ok());
+    ASSERT_EQ(img->width, 64);
+    auto at = [&](int x, int y, int c) { return int(img->pixels[(std::size_t(y) * 64 + std::size_t(x)) * 4 + std::size_t(c)]); };
+    EXPECT_EQ(at(2, 2, 0) + at(2, 2, 1) + at(2, 2, 2), 0);
+    EXPECT_GT(at(24, 24, 0), 200);
+}
+
+TEST(Cli, CompareRejectsPicturesOfDifferentSizesAndMissingFiles) {
+    const fs::path dir = fs::path(testOutputDir()) / "compare-bad";
+    fs::create_directories(dir);
+    const std::string a = (dir / "a.png").string(), b = (dir / "b.png").string();
+    ASSERT_TRUE(writePng(a, greyImage(32, 16, 100)).ok());
+    ASSERT_TRUE(writePng(b, greyImage(16, 16, 100)).ok());
+    expectBadInput(runCitylod({"compare", a, b}), "16x16 but");
+    expectBadInput(runCitylod({"compare", a, (dir / "none.png").string()}), "none.png");
+    expectBadInput(runCitylod({"compare", a, a, "--scale", "20"}), "larger than the images");
 }

@@ -15,6 +15,7 @@ add_executable(citylod
   SectionControls.cpp
   cmd_bench.cpp
   cmd_bench_build.cpp
+  cmd_compare.cpp
   bench/BenchRunner.cpp
   bench/Calibrate.cpp
 )

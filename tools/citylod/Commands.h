@@ -27,6 +27,7 @@ Command registerBuild(CLI::App& app);
 Command registerSection(CLI::App& app);   // cmd_section.cpp
 Command registerBench(CLI::App& app);       // cmd_bench.cpp
 Command registerBenchBuild(CLI::App& app);  // cmd_bench_build.cpp
+Command registerCompare(CLI::App& app);     // cmd_compare.cpp
 // Tileset summary (cmd_build.cpp): nodes, triangles, bytes and error range per level.
 Result<void> inspectTileset(const std::string& path, bool json);
 

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     add(cli::registerSection);
     add(cli::registerBench);
     add(cli::registerBenchBuild);
+    add(cli::registerCompare);
 
     try {
         app.parse(argc, argv);
