@@ -1,14 +1,20 @@
 #version 450 core
 // Lambert sun + hemisphere ambient, texture times base colour, exponential-squared distance fog.
-// Lighting is computed in linear space and encoded to sRGB at the end (textures are sRGB-decoded on fetch).
-// CITYLOD_FOG: the variant with fog (mesh.vert); without it the fog term is not computed at all.
+// Output is display-encoded, linear^(1/2.2); textures are stored in that encoding (GpuModelImpl.h).
+// Plain variant: the vertex stage lit the surface (vLight, base colour folded in, encoded), so a fragment
+// is the texel times vLight: (albedo * light)^(1/2.2) = albedo^(1/2.2) * light^(1/2.2), no decode, no pow.
+// CITYLOD_FOG: the variant with fog, and the one Renderer draws debug tints and double-sided surfaces
+// with (uFogDensity 0 leaves the fog term out exactly): decodes the texel and lights each fragment in linear
+// light, then encodes at the end.
 // CITYLOD_SCREEN_DOOR: the cross-fade variant (CrossFade.h): a draw keeps only the pixels whose 4x4
 // Bayer threshold lies on its side of uScreenDoor. A separate variant because a shader that can discard
 // loses early depth testing on llvmpipe, which every opaque draw would then pay for.
-in vec3 vNormal;
 in vec2 vUv;
 #ifdef CITYLOD_FOG
+in vec3 vNormal;
 in vec3 vViewPos;
+#else
+in vec3 vLight;
 #endif
 flat in vec4 vFlatColor;
 
@@ -35,10 +41,15 @@ void main() {
     float b = (bayer[p.y * 4 + p.x] + 0.5) / 16.0;
     if (uScreenDoor.y > 0.5 ? b < 1.0 - uScreenDoor.x : b >= uScreenDoor.x) discard;
 #endif
+#ifndef CITYLOD_FOG
+    vec3 texel = vec3(1.0);
+    if (uHasTexture) texel = vFlatColor.a > 0.5 ? vFlatColor.rgb : texture(uTexture, vUv).rgb;
+    fragColor = vec4(texel * vLight, 1.0);
+#else
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;
     vec4 albedo = uBaseColor;
-    if (uHasTexture) albedo *= vFlatColor.a > 0.5 ? vec4(vFlatColor.rgb, 1.0) : texture(uTexture, vUv);
+    if (uHasTexture) albedo.rgb *= vFlatColor.a > 0.5 ? vFlatColor.rgb : pow(texture(uTexture, vUv).rgb, vec3(2.2));
     albedo.rgb = mix(albedo.rgb, uTint.rgb, uTint.a);
     float sun = max(dot(n, uSunDirection), 0.0);
     // Sky light from above, bounce light from the ground, both nearly neutral so surface colours read
@@ -52,4 +63,5 @@ void main() {
     color = mix(color, uHorizonColor, clamp(fog, 0.0, 1.0));
 #endif
     fragColor = vec4(pow(color, vec3(1.0 / 2.2)), 1.0);
+#endif
 }

@@ -4,17 +4,29 @@
 // Variants (Renderer picks one per frame): CITYLOD_SECTION_PLANES writes the clip distances, CITYLOD_FOG
 // passes the view position the fog needs. Without them the vertex stage writes 9 fewer floats per vertex,
 // which a software rasterizer pays for on every vertex it shades (docs/benchmarks.md, session 9).
+// Lighting: the plain variant lights each vertex here and hands the fragment stage the light already in the
+// display encoding (linear^(1/2.2), GpuModelImpl.h kDisplayGamma), with the base colour folded in; the
+// fragment only multiplies it by the display-encoded texel. Our surfaces are flat-faced, so a vertex's
+// light is its face's light and the image is the per-pixel one (curved surfaces get Gouraud shading).
+// The fog variant (also drawn for debug tints and double-sided surfaces, Renderer.cpp) passes the normal
+// and lights each fragment in linear light as before.
 layout(location = 0) in vec3 aPosition;
 layout(location = 1) in vec3 aNormal;
 layout(location = 2) in vec2 aUv;
 layout(location = 3) in float aSemantic;  // SemanticClass of the surface (unused here; caps read it)
 layout(location = 4) in float aCapable;   // 1 when the vertex's feature is closed (caps may count it)
-// -1: sample the texture. Else the sRGB colour r·65536 + g·256 + b that a point-UV triangle would sample
-// (TextureLevels.h): drawn as a colour, so texture levels it would have read may be left out.
+// -1: sample the texture. Else the colour r·65536 + g·256 + b that a point-UV triangle would sample
+// (TextureLevels.h), display-encoded like the textures: drawn as a colour, so texture levels it would have
+// read may be left out.
 layout(location = 5) in float aFlatColor;
 
 uniform mat4 uModelView;
 uniform mat4 uProjection;
+#ifndef CITYLOD_FOG
+uniform vec4 uBaseColor;
+uniform vec3 uSunDirection;
+uniform vec3 uFillDirection;
+#endif
 // Section planes in the view frame (n·p + d >= 0 is kept); only the enabled GL_CLIP_DISTANCEi are used.
 #ifdef CITYLOD_SECTION_PLANES
 uniform vec4 uClipPlanes[6];
@@ -22,30 +34,44 @@ uniform int uClipCount;
 out float gl_ClipDistance[6];
 #endif
 
-out vec3 vNormal;     // world frame
 out vec2 vUv;
 #ifdef CITYLOD_FOG
+out vec3 vNormal;     // world frame
 out vec3 vViewPos;    // view frame, for fog
+#else
+out vec3 vLight;      // display-encoded base colour times light (mesh.frag multiplies the texel by it)
 #endif
-flat out vec4 vFlatColor;  // linear rgb, a = 1 when it replaces the texture (every vertex of its triangle agrees)
-
-vec3 srgbToLinear(vec3 c) {
-    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), greaterThan(c, vec3(0.04045)));
-}
+// a = 1 when it replaces the texture (every vertex of its triangle agrees); rgb linear in the fog variant,
+// display-encoded in the plain one (the encoding its textures are stored in)
+flat out vec4 vFlatColor;
 
 void main() {
     vec4 viewPos = uModelView * vec4(aPosition, 1.0);
 #ifdef CITYLOD_FOG
     vViewPos = viewPos.xyz;
 #endif
-    vNormal = aNormal;
     vUv = aUv;
     if (aFlatColor >= 0.0) {
         uint c = uint(aFlatColor);
-        vFlatColor = vec4(srgbToLinear(vec3((c >> 16) & 255u, (c >> 8) & 255u, c & 255u) / 255.0), 1.0);
+        vec3 encoded = vec3((c >> 16) & 255u, (c >> 8) & 255u, c & 255u) / 255.0;
+#ifdef CITYLOD_FOG
+        vFlatColor = vec4(pow(encoded, vec3(2.2)), 1.0);
+#else
+        vFlatColor = vec4(encoded, 1.0);
+#endif
     } else {
         vFlatColor = vec4(0.0);
     }
+#ifdef CITYLOD_FOG
+    vNormal = aNormal;
+#else
+    // The same light mesh.frag's fog variant computes per fragment (keep the two in step).
+    vec3 n = normalize(aNormal);
+    float sun = max(dot(n, uSunDirection), 0.0);
+    vec3 ambient = mix(vec3(0.30, 0.29, 0.27), vec3(0.42, 0.45, 0.50), 0.5 + 0.5 * n.z);
+    float fill = max(dot(n, uFillDirection), 0.0) * 0.12;
+    vLight = pow(uBaseColor.rgb * (ambient + fill + vec3(1.0, 0.97, 0.92) * sun * 0.75), vec3(1.0 / 2.2));
+#endif
     gl_Position = uProjection * viewPos;
 #ifdef CITYLOD_SECTION_PLANES
     for (int i = 0; i < 6; ++i) gl_ClipDistance[i] = i < uClipCount ? dot(uClipPlanes[i], vec4(viewPos.xyz, 1.0)) : 1.0;

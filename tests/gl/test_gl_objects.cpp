@@ -1,4 +1,6 @@
 #include "GlTestContext.h"
+#include "citylod/core/TestScenes.h"
+#include "citylod/engine/Renderer.h"
 #include "gl/Buffer.h"
 #include "gl/Framebuffer.h"
 #include "gl/Program.h"
@@ -72,6 +74,47 @@ TEST(GlObjects, CpuMipChainAveragesInLinearLight) {
     EXPECT_EQ(chain[2].height, 1);
     EXPECT_NEAR(chain[2].at(0, 0)[0], 188, 1);
     EXPECT_TRUE(srgbMipChain(Image{}).empty());
+}
+
+// The renderer's atlases hold linear^(1/2.2) instead of sRGB (GpuModelImpl.h). The expected bytes are
+// round(255 * srgbToLinear(v / 255)^(1/2.2)): black and white stay, mid-grey barely moves (sRGB 128 is
+// linear 0.2159, and 0.2159^(1/2.2) = 0.4981), and the darkest steps spread out, because a pure power
+// curve has no linear toe (sRGB 1 is linear 0.000304, 0.000304^(1/2.2) = 0.0252, i.e. 6.4).
+TEST(GlObjects, DisplayEncodingReencodesSrgbBytesAndKeepsAlpha) {
+    Image img = makeImage(6, 1, 4, 0);
+    const std::uint8_t srgbBytes[6] = {0, 1, 10, 128, 188, 255};
+    const std::uint8_t displayBytes[6] = {0, 6, 18, 127, 187, 255};
+    for (int x = 0; x < 6; ++x) {
+        img.at(x, 0)[0] = img.at(x, 0)[1] = img.at(x, 0)[2] = srgbBytes[x];
+        img.at(x, 0)[3] = std::uint8_t(40 * x);
+    }
+    encodeSrgbForDisplay(img);
+    for (int x = 0; x < 6; ++x) {
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(img.at(x, 0)[c], displayBytes[x]) << "sRGB " << int(srgbBytes[x]);
+        EXPECT_EQ(img.at(x, 0)[3], 40 * x) << "alpha is not colour and stays";
+    }
+}
+
+// Renderer::prepare hands the uploader display-encoded levels: every texel of the boxes scene's atlas is
+// its sRGB mip chain's texel passed through the table above (the flat colours were sampled before that).
+TEST(GlObjects, PreparedAtlasesAreDisplayEncoded) {
+    const Scene scene = makeBoxesScene();
+    PreparedModel prepared = Renderer::prepare(scene);
+    const auto& textures = prepared.impl().textures;
+    ASSERT_FALSE(textures.empty());
+    std::size_t source = 0;
+    while (source < scene.textures.size() && scene.textures[source].image.empty()) ++source;
+    ASSERT_LT(source, scene.textures.size());
+    std::vector<Image> expected = srgbMipChain(scene.textures[source].image);
+    ASSERT_EQ(textures[0].size(), expected.size());
+    std::size_t changed = 0;
+    for (std::size_t l = 0; l < expected.size(); ++l) {
+        const Image srgbLevel = expected[l];
+        encodeSrgbForDisplay(expected[l]);
+        EXPECT_EQ(textures[0][l].pixels, expected[l].pixels) << "level " << l;
+        for (std::size_t i = 0; i < srgbLevel.pixels.size(); ++i) changed += srgbLevel.pixels[i] != expected[l].pixels[i];
+    }
+    EXPECT_GT(changed, 0u) << "the atlas has no byte the encoding moves, so this test shows nothing";
 }
 
 TEST(GlObjects, TextureFromCpuLevelsHoldsThem) {

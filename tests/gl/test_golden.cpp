@@ -250,6 +250,31 @@ TEST(Golden, EachFrameDrawsWithTheVariantItsSettingsNeed) {
     EXPECT_TRUE(fogSame.passed) << fogSame.summary();
 }
 
+// The plain variant lights each vertex and multiplies the light, encoded for display, by the raw texel
+// (mesh.vert, GpuModelImpl.h); double-sided surfaces are drawn by the fog variant at fog 0, which decodes
+// the texel and lights each fragment in linear light. The boxes are closed and flat-faced, so their back
+// faces stay hidden and each face has one normal: both paths must give the same picture, up to rounding
+// (the light is rounded to 8 bits in neither, the texel once in both). A wrong encoding or a lost base
+// colour moves whole faces by tens of levels.
+TEST(Golden, VertexLitPlainVariantMatchesPerFragmentLighting) {
+    CITYLOD_REQUIRE_GL();
+    const Scene scene = makeBoxesScene();
+    Scene doubleSided = scene;
+    for (SceneMaterial& m : doubleSided.materials) m.doubleSided = true;
+    ASSERT_FALSE(doubleSided.materials.empty());
+    const Image vertexLit = render(scene, boxesCamera(), kW, kH);
+    const Image fragmentLit = render(doubleSided, boxesCamera(), kW, kH);
+    ASSERT_FALSE(vertexLit.empty());
+    const test::ImageComparison c = test::compareImages(vertexLit, fragmentLit, test::ImageTolerance{3, 0.002, 0.2});
+    EXPECT_TRUE(c.passed) << c.summary();
+    // And the model is there to compare: more than a tenth of the picture is boxes, not sky.
+    RenderSettings noTextures;
+    noTextures.textures = false;
+    const Image flat = render(scene, boxesCamera(), kW, kH, noTextures);
+    EXPECT_GT(test::compareImages(flat, vertexLit, test::ImageTolerance{8, 0.0, 100.0}).differingShare, 0.02)
+        << "the textures did not show";
+}
+
 // The cross-fade's screen door (DrawOptions::coverage, mesh.frag CITYLOD_SCREEN_DOOR): two draws of
 // one model whose coverages sum to 1, one of them the complement, keep disjoint pixel sets that
 // together are every pixel, so they compose the opaque image; one draw alone at coverage 1/4 keeps

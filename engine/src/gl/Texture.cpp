@@ -50,7 +50,7 @@ Texture Texture::fromImage(const Image& image, bool mipmaps, bool repeat, float 
     return t;
 }
 
-Texture Texture::fromLevels(std::span<const Image> levels, bool repeat, float maxAnisotropy) {
+Texture Texture::fromLevels(std::span<const Image> levels, bool repeat, float maxAnisotropy, Encoding encoding) {
     Texture t;
     if (levels.empty() || levels.front().empty()) return t;
     GLuint id = 0;
@@ -59,7 +59,7 @@ Texture Texture::fromLevels(std::span<const Image> levels, bool repeat, float ma
     t.width_ = levels.front().width;
     t.height_ = levels.front().height;
     t.levels_ = int(levels.size());
-    glTextureStorage2D(id, t.levels_, GL_SRGB8_ALPHA8, t.width_, t.height_);
+    glTextureStorage2D(id, t.levels_, encoding == Encoding::Srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, t.width_, t.height_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (int l = 0; l < t.levels_; ++l) {
         const Image& level = levels[std::size_t(l)];

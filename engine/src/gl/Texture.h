@@ -22,9 +22,13 @@ bool isSoftwareRenderer();
 class Texture {
 public:
     static Texture fromImage(const Image& image, bool mipmaps = true, bool repeat = true, float maxAnisotropy = 1.0f);
-    // A mip-mapped sRGB texture from RGBA8 levels made on the CPU (srgbMipChain: level 0 first, each level
+    // A mip-mapped texture from RGBA8 levels made on the CPU (srgbMipChain: level 0 first, each level
     // max(1, floor(size / 2)) of the one above, down to 1x1); no glGenerateMipmap on the GL thread.
-    static Texture fromLevels(std::span<const Image> levels, bool repeat = true, float maxAnisotropy = 1.0f);
+    // Encoding::Srgb stores GL_SRGB8_ALPHA8 (the sampler returns linear light); Encoding::Raw stores
+    // GL_RGBA8 and returns the bytes as they are (the renderer's display-encoded atlases, Renderer.h).
+    enum class Encoding { Srgb, Raw };
+    static Texture fromLevels(std::span<const Image> levels, bool repeat = true, float maxAnisotropy = 1.0f,
+                              Encoding encoding = Encoding::Srgb);
     // An empty render target (e.g. GL_RGBA8, GL_DEPTH24_STENCIL8), optionally multisampled.
     static Texture renderTarget(GLenum internalFormat, int width, int height, int samples = 0);
 

@@ -56,6 +56,15 @@ struct PreparedModel::Impl {
 // average of the one above in linear light (alpha linearly), sizes max(1, floor(size / 2)) as GL's.
 std::vector<Image> srgbMipChain(const Image& image);
 
+// The renderer's display encoding: colours leave the mesh shader as linear^(1/kDisplayGamma). Its
+// textures are stored in that encoding (GL_RGBA8, sampled as they are), not as sRGB: since
+// (albedo * light)^(1/g) = albedo^(1/g) * light^(1/g), the plain variant multiplies a raw texel by a light
+// the vertex stage encoded and needs no decode, no per-fragment lighting and no pow per fragment
+// (docs/benchmarks.md, session 13). The fog variant decodes with pow(texel, kDisplayGamma).
+constexpr double kDisplayGamma = 2.2;
+// Re-encodes the RGB bytes of an RGBA8 sRGB image in the display encoding (alpha unchanged), by table.
+void encodeSrgbForDisplay(Image& image);
+
 struct GpuModel::Impl {
     std::vector<GpuPrimitive> primitives;
     std::vector<gl::Texture> textures;

@@ -29,10 +29,13 @@ namespace {
 struct SrgbTables {
     std::array<float, 256> toLinear{};
     std::array<std::uint8_t, 4096> fromLinear{};
+    std::array<std::uint8_t, 256> toDisplay{};  // sRGB byte -> linear^(1/kDisplayGamma) byte
     SrgbTables() {
         for (int i = 0; i < 256; ++i) {
             const double c = i / 255.0;
-            toLinear[std::size_t(i)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+            const double l = c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+            toLinear[std::size_t(i)] = float(l);
+            toDisplay[std::size_t(i)] = std::uint8_t(std::clamp(std::lround(255.0 * std::pow(l, 1.0 / kDisplayGamma)), 0L, 255L));
         }
         for (int i = 0; i < 4096; ++i) {
             const double l = (i + 0.5) / 4096.0;
@@ -93,6 +96,18 @@ std::vector<Image> srgbMipChain(const Image& image) {
     return levels;
 }
 
+void encodeSrgbForDisplay(Image& image) {
+    if (image.channels != 4) return;
+    const SrgbTables& t = srgb();
+    std::uint8_t* p = image.pixels.data();
+    const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
+    for (std::size_t i = 0; i < n; ++i, p += 4) {
+        p[0] = t.toDisplay[p[0]];
+        p[1] = t.toDisplay[p[1]];
+        p[2] = t.toDisplay[p[2]];
+    }
+}
+
 namespace {
 
 // Level 0 of an RGBA8 sRGB chain sampled at `uv` as GL's bilinear magnification does (texel centres at
@@ -116,7 +131,13 @@ glm::u8vec3 sampleLevelZero(const Image& rgba, glm::vec2 uv) {
     return out;
 }
 
-float packFlatColor(glm::u8vec3 c) { return float((std::uint32_t(c.x) << 16) | (std::uint32_t(c.y) << 8) | c.z); }
+// The vertex attribute of a point-UV triangle's colour: its sRGB bytes re-encoded for display (like the
+// textures), packed r·65536 + g·256 + b (exact in a float).
+float packFlatColor(glm::u8vec3 c) {
+    const SrgbTables& t = srgb();
+    c = {t.toDisplay[c.x], t.toDisplay[c.y], t.toDisplay[c.z]};
+    return float((std::uint32_t(c.x) << 16) | (std::uint32_t(c.y) << 8) | c.z);
+}
 
 // Renumbers a primitive's vertices in order of first use by its index buffer (meshopt_optimizeVertexFetch),
 // dropping unused ones; returns the bytes saved. Left as it is when an index is out of range (the
@@ -246,7 +267,10 @@ PreparedModel Renderer::prepare(const Scene& scene, double maxPixelsPerMetre) {
         }
         chain.erase(chain.begin(), chain.begin() + skip);
         m.trimmedLevels += std::size_t(skip);
-        for (const Image& level : chain) m.bytes += level.byteSize();
+        for (Image& level : chain) {
+            encodeSrgbForDisplay(level);  // last: the flat colours and level trimming above read sRGB
+            m.bytes += level.byteSize();
+        }
     }
     m.bounds = scene.bounds;
     // The occludee tree, with each index buffer sorted by its leaves so a tile can be drawn in parts.

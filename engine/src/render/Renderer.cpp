@@ -37,6 +37,7 @@ void enableClipDistances(int count) {
 // Mesh program variants, indexed by meshVariant(): bit 0 section planes (clip distances), bit 1 fog,
 // bit 2 the screen door of cross-fading draws (DrawOptions::coverage below 1).
 constexpr int kMeshVariants = 8;
+constexpr int kFogBit = 2;
 constexpr int kScreenDoorBit = 4;
 constexpr int meshVariant(bool sectionPlanes, bool fog) { return (sectionPlanes ? 1 : 0) | (fog ? 2 : 0); }
 std::string meshVariantDefines(int variant) {
@@ -141,7 +142,7 @@ GpuModel Renderer::upload(PreparedModel&& prepared) const {
     auto& m = model.impl();
     PreparedModel::Impl& src = prepared.impl();
     for (const std::vector<Image>& levels : src.textures)
-        m.textures.push_back(gl::Texture::fromLevels(levels, true, impl_->maxAnisotropy));
+        m.textures.push_back(gl::Texture::fromLevels(levels, true, impl_->maxAnisotropy, gl::Texture::Encoding::Raw));
     m.closedFeatures = src.closedFeatures;
     m.openFeatures = src.openFeatures;
     for (PreparedPrimitive& p : src.primitives) {
@@ -209,8 +210,11 @@ void Renderer::beginFrame(unsigned framebuffer, Extent extent, const Camera& cam
     // The fill light comes from the side opposite the sun, level with the ground (none with the sun overhead).
     const glm::vec3 away(-settings.sunDirection.x, -settings.sunDirection.y, 0.0f);
     s.sectionFrame = SectionFrame{framebuffer, extent, camera.eye, s.rotationView, s.projection};
-    // The frame's uniforms go to the variant and to its screen-door twin (cross-fading draws switch to it).
-    for (const gl::Program* program : std::array<const gl::Program*, 2>{s.mesh, &s.meshVariants[s.variant | kScreenDoorBit]}) {
+    // The frame's uniforms go to the variant, its screen-door twin (cross-fading draws switch to it) and the
+    // fog twins of both (drawRuns: tinted and double-sided draws; uFogDensity 0 when the frame has no fog).
+    for (const gl::Program* program : std::array<const gl::Program*, 4>{s.mesh, &s.meshVariants[s.variant | kScreenDoorBit],
+                                                                         &s.meshVariants[s.variant | kFogBit],
+                                                                         &s.meshVariants[s.variant | kFogBit | kScreenDoorBit]}) {
         program->set("uProjection", s.projection);
         program->set("uSunDirection", settings.sunDirection);
         program->set("uFillDirection", glm::length(away) > 1e-6f ? glm::normalize(away) : glm::vec3(0.0f));
@@ -291,19 +295,32 @@ void Renderer::drawRuns(const GpuModel& model, std::span<const std::vector<Index
     const auto& m = model.impl();
     const bool whole = runsPerPrimitive.empty();
     // Cross-fading draws use the screen-door twin of the frame's variant; opaque ones the variant itself.
+    // The plain variant lights vertices and encodes the light there (mesh.vert), which holds for front faces
+    // without a debug tint; tinted draws and double-sided surfaces take the fog twin, which lights each
+    // fragment in linear light (and leaves the fog out where the frame has none).
     const bool screenDoor = options.coverage < 1.0f;
-    const int variant = screenDoor ? s.variant | kScreenDoorBit : s.variant;
-    const gl::Program* program = &s.meshVariants[variant];
-    if (s.bound != program) {
-        program->use();
-        s.bound = program;
-    }
-    const Impl::DrawUniforms& u = s.meshDrawUniforms[variant];
-    program->set(u.tint, options.tint);
-    if (screenDoor) program->set(u.screenDoor, glm::vec2(std::max(options.coverage, 0.0f), options.complement ? 1.0f : 0.0f));
+    const int frameVariant = (screenDoor ? s.variant | kScreenDoorBit : s.variant) | (options.tint.w > 0.0f ? kFogBit : 0);
+    int setVariant = -1;  // the variant this call's tint and screen door were set on
+    const auto useVariant = [&](int variant) -> const Impl::DrawUniforms& {
+        const gl::Program* program = &s.meshVariants[variant];
+        if (s.bound != program) {
+            program->use();
+            s.bound = program;
+        }
+        const Impl::DrawUniforms& u = s.meshDrawUniforms[variant];
+        if (variant != setVariant) {
+            program->set(u.tint, options.tint);
+            if (screenDoor) program->set(u.screenDoor, glm::vec2(std::max(options.coverage, 0.0f), options.complement ? 1.0f : 0.0f));
+            setVariant = variant;
+        }
+        return u;
+    };
     for (std::size_t pi = 0; pi < m.primitives.size(); ++pi) {
         const GpuPrimitive& p = m.primitives[pi];
         if (!whole && (pi >= runsPerPrimitive.size() || runsPerPrimitive[pi].empty())) continue;
+        const bool backFacesShown = p.doubleSided || !s.settings.cullBackFaces;
+        const Impl::DrawUniforms& u = useVariant(backFacesShown ? frameVariant | kFogBit : frameVariant);
+        const gl::Program* program = s.bound;
         // Camera-relative: the translation origin - eye is formed in double, then rounded once.
         const glm::dmat4 modelView = glm::translate(s.rotationView, p.origin - s.eye);
         program->set(u.modelView, glm::mat4(modelView));
