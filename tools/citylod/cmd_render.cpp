@@ -52,6 +52,7 @@ struct RenderOptions {
     bool noImages = false;
     std::string frameLog;
     double realtime = -1.0;  // < 0: off; 0: the whole path; > 0: its first `realtime` seconds
+    double warmup = 10.0;    // seconds of path whose frames the pacing line excuses
     double settleTimeout = 120.0;
     // Sections.
     std::vector<std::string> sections;
@@ -195,6 +196,20 @@ void printTilesetFrame(const TilesetFrameStats& s) {
                     s.occlusionTestMs);
 }
 
+// Issue 7's pacing target, as the frame log would show it: frames after the warm-up over 3x the median.
+void printFramePacing(const FramePacing& p, double warmupSeconds) {
+    if (p.framesAfterWarmup == 0) {
+        std::printf("frame pacing: no frame after the first %.1f s of path (--warmup)\n", warmupSeconds);
+        return;
+    }
+    std::printf("frame pacing: %zu of the %zu frames after the first %.1f s (%.2f %%) took over 3x the median (%.2f ms)",
+                p.framesOver, p.framesAfterWarmup, warmupSeconds, 100.0 * double(p.framesOver) / double(p.framesAfterWarmup),
+                p.limitMs);
+    if (p.framesOver > 0) std::printf(", between %.1f and %.1f s of path", p.firstOverSeconds, p.lastOverSeconds);
+    std::printf("; the slowest %.2f ms (%.2fx the median) at %.1f s\n", p.worstMs, p.medianMs > 0 ? p.worstMs / p.medianMs : 0.0,
+                p.worstAtSeconds);
+}
+
 Result<void> runTileset(const RenderOptions& o) {
     if (o.realtime >= 0.0 && o.path.empty())
         return makeError(ErrorCode::InvalidInput, "--realtime needs --path (it plays a camera path)");
@@ -240,7 +255,7 @@ Result<void> runTileset(const RenderOptions& o) {
         std::error_code ec;
         if (!o.noImages) std::filesystem::create_directories(outDir, ec);
         if (ec) return makeError(ErrorCode::Io, outDir.string() + ": cannot create folder: " + ec.message());
-        std::vector<double> wall;
+        std::vector<double> wall, pathAt;  // per frame: time (ms) and where on the path (s)
         wall.reserve(std::size_t(o.frames));
         // One CSV row per frame, flushed as it happens, so a long or stalled run can be watched live.
         std::FILE* log = nullptr;
@@ -289,6 +304,7 @@ Result<void> runTileset(const RenderOptions& o) {
             }
             std::nth_element(held.begin(), held.begin() + std::ptrdiff_t(held.size() / 2), held.end());
             wall.push_back(held[held.size() / 2]);
+            pathAt.push_back(t - cameraPath->startTime());
             // Decoding on the worker threads during this frame: on a machine with as many cores as
             // llvmpipe has threads, it is CPU time the frame did not get (docs/benchmarks.md, session 10).
             const double workerCpuMs = 1000.0 * (v.streamer().workerCpuSeconds() - workerCpuBefore);
@@ -331,6 +347,7 @@ Result<void> runTileset(const RenderOptions& o) {
                     o.path.c_str(), framesDrawn, realtime ? playSeconds : cameraPath->duration(),
                     realtime ? " played in real time" : "", ws.mean, ws.median, ws.p95, ws.max,
                     ws.median > 0 ? 1000.0 / ws.median : 0.0);
+        printFramePacing(framePacing(wall, pathAt, o.warmup), o.warmup);
         if (!o.noImages) std::printf("wrote %d frames to %s\n", framesDrawn, outDir.string().c_str());
         return {};
     }
@@ -482,6 +499,10 @@ Command registerRender(CLI::App& app) {
                     "where the camera is after the wall-clock time elapsed, as in the viewer, so tiles stream as they "
                     "would for a user; --frames is ignored")
         ->check(CLI::NonNegativeNumber);
+    sub->add_option("--warmup", o->warmup,
+                    "With --path: seconds at the start of the path whose frames the frame-pacing line leaves out "
+                    "(the first views stream then); it counts the later frames over 3x the median frame time")
+        ->check(CLI::NonNegativeNumber)->capture_default_str();
     sub->add_option("--frame-log", o->frameLog,
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
                     "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs, CPU ms "

@@ -24,4 +24,27 @@ TimingSummary summarize(std::span<const double> samples) {
     return s;
 }
 
+FramePacing framePacing(std::span<const double> frameMs, std::span<const double> pathSeconds, double warmupSeconds,
+                        double factor) {
+    FramePacing p;
+    const std::size_t n = std::min(frameMs.size(), pathSeconds.size());
+    if (n == 0) return p;
+    p.medianMs = summarize(frameMs.first(n)).median;
+    p.limitMs = factor * p.medianMs;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (pathSeconds[i] < warmupSeconds) continue;
+        ++p.framesAfterWarmup;
+        if (frameMs[i] > p.worstMs || p.framesAfterWarmup == 1) {
+            p.worstMs = frameMs[i];
+            p.worstAtSeconds = pathSeconds[i];
+        }
+        if (frameMs[i] > p.limitMs) {
+            if (p.framesOver == 0) p.firstOverSeconds = pathSeconds[i];
+            p.lastOverSeconds = pathSeconds[i];
+            ++p.framesOver;
+        }
+    }
+    return p;
+}
+
 } // namespace citylod
