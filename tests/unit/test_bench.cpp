@@ -207,6 +207,15 @@ TEST(BenchReport, SummariesCsvAndJsonAgree) {
     const std::string md = reportMarkdown(r, {}, "");
     EXPECT_NE(md.find("| tau120 |"), std::string::npos);
     EXPECT_NE(md.find("median >= 30 FPS at tau=120"), std::string::npos);
+    // 10..13 ms: median 11.5, limit 34.5, none over.
+    EXPECT_NE(md.find("no frame over 3x the median frame time: 0 of 4 frames over 34.50 ms (slowest 13.00 ms) - **met**"),
+              std::string::npos);
+    // One 40 ms frame: median of 10, 11, 12, 40 is 11.5 again, and 40 > 34.5 fails the strict form while
+    // p99 (the nearest rank of 4 is the slowest) fails too.
+    r.runs[1].frames[3].wallMs = 40.0;
+    const std::string slow = reportMarkdown(r, {}, "");
+    EXPECT_NE(slow.find("no frame over 3x the median frame time: 1 of 4 frames over 34.50 ms (slowest 40.00 ms) - **not met**"),
+              std::string::npos);
 }
 
 // The baselines' selector option: maxDrawLevel refines every node above it, whatever its size on screen.

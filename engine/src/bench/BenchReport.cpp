@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace citylod::bench {
@@ -227,6 +228,17 @@ std::string reportMarkdown(const BenchReport& r, const std::vector<ReportImage>&
              s.meanSsim ? std::optional<bool>(*s.meanSsim >= 0.90) : std::nullopt);
         line("p99 <= 3x median frame time", fmt("p99 %.2f ms", s.frameMs.p99) + fmt(" vs median %.2f ms", s.frameMs.median),
              s.frameMs.p99 <= 3.0 * s.frameMs.median);
+        // Issue 7's stricter form: not one path frame over 3x the median (the warm-up frames are not recorded).
+        std::vector<double> wall, at;
+        for (const FrameRecord& f : r.runs[*i].frames) {
+            wall.push_back(f.wallMs);
+            at.push_back(f.pathTime);
+        }
+        const FramePacing pacing = framePacing(wall, at, -std::numeric_limits<double>::infinity());
+        line("no frame over 3x the median frame time",
+             std::to_string(pacing.framesOver) + " of " + std::to_string(pacing.framesAfterWarmup) + " frames over " +
+                 fmt("%.2f ms", pacing.limitMs) + fmt(" (slowest %.2f ms)", pacing.worstMs),
+             pacing.framesOver == 0);
         o << "\nThe targets are stated for the 60,000-building district at 1280x720; a smaller district or viewport "
              "is not a measurement of them.\n\n";
     } else {
