@@ -52,6 +52,21 @@ TEST(Cli, UnknownOptionIsBadInput) {
     EXPECT_EQ(r.exitCode, 2);
 }
 
+TEST(Cli, NumberOptionsNameTheirBoundInAShortMessage) {
+    // CLI11's own NonNegativeNumber printed its range out to DBL_MAX (over 300 digits); ours names the bound.
+    struct Case {
+        const char *option, *value, *need;
+    };
+    for (const Case& c : {Case{"--fog", "-1", ">= 0"}, Case{"--fog", "abc", ">= 0"}, Case{"--warmup", "-2", ">= 0"},
+                          Case{"--settle-timeout", "0", "> 0"}, Case{"--fog", "1e400", ">= 0"}}) {
+        auto r = runCitylod({"render", "builtin:boxes", c.option, c.value});
+        EXPECT_EQ(r.exitCode, 2) << c.option << " " << c.value;
+        EXPECT_NE(r.err.find(std::string(c.option) + ": must be a number " + c.need + ", not '" + c.value + "'"), std::string::npos)
+            << r.err;
+        EXPECT_LT(r.err.size(), 200u) << r.err;
+    }
+}
+
 TEST(Cli, RenderBuiltinWritesPngAndTimings) {
     const fs::path out = fs::path(testOutputDir()) / "cli-boxes.png";
     fs::remove(out);

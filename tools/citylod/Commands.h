@@ -6,11 +6,28 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <string>
 
 namespace citylod::cli {
 
 using Command = std::function<Result<void>()>;
+
+// Number checks for options, with a short message ("--fog: must be a number >= 0, not '-1'"): CLI11's
+// NonNegativeNumber and PositiveNumber spell out their range up to DBL_MAX in full. An empty string is
+// passed through (CLI11 reports a missing value itself).
+inline std::string checkNumber(const std::string& text, bool zeroAllowed) {
+    const char* begin = text.c_str();
+    char* end = nullptr;
+    const double v = std::strtod(begin, &end);
+    if (end == begin || *end != '\0' || !std::isfinite(v) || v < 0.0 || (!zeroAllowed && v == 0.0))
+        return std::string("must be a number ") + (zeroAllowed ? ">= 0" : "> 0") + ", not '" + text + "'";
+    return {};
+}
+inline const CLI::Validator kNonNegative{[](std::string& v) { return checkNumber(v, true); }, "NONNEGATIVE", "NonNegative"};
+inline const CLI::Validator kPositive{[](std::string& v) { return checkNumber(v, false); }, "POSITIVE", "Positive"};
 
 // Exit codes shared by all subcommands.
 constexpr int kExitOk = 0;

@@ -1,5 +1,7 @@
 #include "TilesetOptions.h"
 
+#include "Commands.h"
+
 #include <algorithm>
 #include <filesystem>
 
@@ -48,12 +50,12 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
 void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
     app.add_option("--tau", o.tau, "Tilesets: pixel threshold (projected diameter in pixels above which a node is "
                                    "refined; larger is coarser)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     app.add_option("--metric", o.metric, "Tilesets: LoD metric, pixels (projected diameter) or sse (3D Tiles "
                                          "screen-space error)")
         ->capture_default_str();
     app.add_option("--sse", o.sse, "Tilesets: maximum screen-space error in pixels (--metric sse)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     app.add_option("--distance", o.distance, "Tilesets: distance for the metric, depth (view depth) or sphere "
                                              "(eye to bounding sphere)")
         ->capture_default_str();
@@ -63,9 +65,9 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
                                        "volumes), wireframe")
         ->capture_default_str();
     app.add_option("--upload-budget", o.uploadBudgetMs, "Tilesets: GPU upload time per frame in milliseconds")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
+        ->check(kNonNegative)->capture_default_str();
     app.add_option("--memory", o.memoryMiB, "Tilesets: resident tile memory budget in MiB (LRU eviction above)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     app.add_option("--workers", o.workers, "Tilesets: decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
     app.add_option("--max-loads", o.maxLoads, "Tilesets: tile loads in flight at most")
         ->check(CLI::Range(1u, 1024u))->capture_default_str();

@@ -305,14 +305,14 @@ Command registerBench(CLI::App& app) {
     sub->add_option("--worst", o->worst, "Rows of the worst-frames contact sheet")->check(CLI::Range(0, 100))->capture_default_str();
     sub->add_flag("--no-calibration", o->noCalibration, "Skip measuring the raw triangle and fill rates");
     sub->add_option("--settle-timeout", o->settleTimeout, "Seconds to wait for a selection to complete")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     // Streaming options as in render/view; tau and the metric are set per run by --thresholds.
     sub->add_option("--hysteresis", o->tiles.hysteresis, "Hysteresis as a fraction of the threshold")
         ->check(CLI::Range(0.0, 0.9))->capture_default_str();
     sub->add_option("--upload-budget", o->tiles.uploadBudgetMs, "GPU upload time per frame in milliseconds")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
+        ->check(kNonNegative)->capture_default_str();
     sub->add_option("--memory", o->tiles.memoryMiB, "LoD runs: resident tile memory budget in MiB (baselines keep every tile)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     sub->add_option("--workers", o->tiles.workers, "Decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
     sub->add_option("--max-loads", o->tiles.maxLoads, "Tile loads in flight at most")
         ->check(CLI::Range(1u, 1024u))->capture_default_str();

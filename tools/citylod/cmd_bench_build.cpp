@@ -208,7 +208,7 @@ Command registerBenchBuild(CLI::App& app) {
         ->delimiter(',')->check(CLI::Range(1u, 5000000u))->capture_default_str();
     sub->add_option("--seed", o->seed, "Generator seed")->capture_default_str();
     sub->add_option("-o,--out", o->out, "Output folder: report.md, report.json, logs/")->capture_default_str();
-    sub->add_option("--threads", o->threads, "Build threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    sub->add_option("--threads", o->threads, "Build threads (0: all cores)")->check(kNonNegative)->capture_default_str();
     sub->add_option("--texture-size", o->textureSize, "Generator texture size")->check(CLI::Range(16, 4096))->capture_default_str();
     sub->add_option("--interiors", o->interiors, "Generator buildings with interiors")->check(CLI::Range(0, 1000000))->capture_default_str();
     sub->add_flag("--keep", o->keep, "Keep the generated districts and tilesets (city-N/, tiles-N/)");

@@ -253,7 +253,7 @@ Command registerBuild(CLI::App& app) {
                                          "are merged into the first one's frame")->required();
     sub->add_option("--roads", o->roads, "Road network: GeoJSON LineStrings or OSM XML with highway tags (road cells)");
     sub->add_option("-o,--out", o->out, "Output folder (tileset.json, tiles/, build-manifest.json)")->required();
-    sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")->check(kNonNegative)->capture_default_str();
     sub->add_option("--lod", o->lod, "LoD per building: highest, lowest or e.g. 2.2")->capture_default_str();
     sub->add_flag("--resume", o->resume, "Keep the nodes an interrupted build already wrote (GLB present and matching the manifest)");
     sub->add_option("--delta", o->delta, "Conflation: triangles below delta x mean triangle area go (seed 002 eq. 6)")
@@ -270,8 +270,8 @@ Command registerBuild(CLI::App& app) {
     sub->add_option("--max-error", o->maxError, "Largest QEM error relative to the node's extent")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
     sub->add_option("--tau", o->tau, "Pixel threshold of refinement: a non-leaf node's atlas holds at most (tau*k)^2 texels")
-        ->check(CLI::PositiveNumber)->capture_default_str();
-    sub->add_option("--texel-factor", o->texelFactor, "k in (tau*k)^2")->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
+    sub->add_option("--texel-factor", o->texelFactor, "k in (tau*k)^2")->check(kPositive)->capture_default_str();
     sub->add_option("--max-atlas", o->maxAtlas, "Largest atlas side (texels)")->check(CLI::Range(64, 16384))->capture_default_str();
     sub->add_option("--leaf-texels", o->leafTexels, "Most texels in a leaf's atlas (leaves have no pixel bound; repeated "
                                                      "UVs are baked, which multiplies texels)")

@@ -85,9 +85,9 @@ Command registerCluster(CLI::App& app) {
     sub->add_option("--lod", o->lod, "LoD per building: highest, lowest or e.g. 2.2")->capture_default_str();
     sub->add_option("--landmark-height", o->landmarkHeight,
                     "Metres above the neighbours' mean height that make a landmark (seed 002: 10)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     sub->add_option("--max-gap", o->maxGap, "Largest gap (m) between footprints that still makes neighbours")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     sub->add_option("--max-children", o->maxChildren, "Largest fan-out; bigger nodes are split in k-d halves")
         ->check(CLI::Range(2, 1024))->capture_default_str();
     sub->add_option("--seed", o->seed, "Seed of the texture SOM (same seed, same tree)")->capture_default_str();

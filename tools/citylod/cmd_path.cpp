@@ -38,11 +38,11 @@ Command registerPath(CLI::App& app) {
         "path", "Write a default fly-through camera path over a tileset (street-level pass, then bird's-eye orbit)");
     sub->add_option("tileset", o->tileset, "3D Tiles tileset: tileset.json or its folder")->required();
     sub->add_option("-o,--out", o->out, "Camera path JSON to write")->capture_default_str();
-    sub->add_option("--speed", o->fly.streetSpeed, "Street-level speed in m/s")->check(CLI::PositiveNumber)->capture_default_str();
+    sub->add_option("--speed", o->fly.streetSpeed, "Street-level speed in m/s")->check(kPositive)->capture_default_str();
     sub->add_option("--clearance", o->fly.clearance, "Metres above the highest nearby building box")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
+        ->check(kNonNegative)->capture_default_str();
     sub->add_option("--orbit-seconds", o->fly.orbitSeconds, "Duration of the bird's-eye orbit")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     sub->add_option("--fov", o->fly.fovyDegrees, "Vertical field of view in degrees")->check(CLI::Range(5.0, 150.0))->capture_default_str();
     return [o] { return run(*o); };
 }

@@ -482,7 +482,7 @@ Command registerRender(CLI::App& app) {
     sub->add_option("--frames", o->frames, "Frames to draw (the last one is written); more give stabler timings")
         ->check(CLI::Range(1, 100000))->capture_default_str();
     sub->add_option("--msaa", o->msaa, "Multisample anti-aliasing samples (0 = off)")->check(CLI::Range(0, 16))->capture_default_str();
-    sub->add_option("--fog", o->fog, "Fog density per metre (0 = off)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    sub->add_option("--fog", o->fog, "Fog density per metre (0 = off)")->check(kNonNegative)->capture_default_str();
     sub->add_flag("--no-textures", o->noTextures, "Draw every material in its flat colour");
     sub->add_flag("--wireframe", o->wireframe, "Draw triangle edges only");
     addTilesetOptions(*sub, o->tiles);
@@ -498,18 +498,18 @@ Command registerRender(CLI::App& app) {
                     "With --path: play the path in real time for this many seconds (0: all of it): each frame shows "
                     "where the camera is after the wall-clock time elapsed, as in the viewer, so tiles stream as they "
                     "would for a user; --frames is ignored")
-        ->check(CLI::NonNegativeNumber);
+        ->check(kNonNegative);
     sub->add_option("--warmup", o->warmup,
                     "With --path: seconds at the start of the path whose frames the frame-pacing line leaves out "
                     "(the first views stream then); it counts the later frames over 3x the median frame time")
-        ->check(CLI::NonNegativeNumber)->capture_default_str();
+        ->check(kNonNegative)->capture_default_str();
     sub->add_option("--frame-log", o->frameLog,
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
                     "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs, CPU ms "
                     "of the decoding threads during the frame, nodes fading in and out, share of pixels changed by more "
                     "than 32 levels since the previous frame or -1 with --no-images), flushed per frame");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(kPositive)->capture_default_str();
     sub->add_option("--section", o->sections,
                     "Section plane plane:nx,ny,nz,d (keeps n.x + d >= 0, cuts the rest away) or "
                     "box:minx,miny,minz,maxx,maxy,maxz; repeatable, six planes at most. Coordinates: world metres "

@@ -179,7 +179,7 @@ Command registerView(CLI::App& app) {
     sub->add_option("--width", o->width, "Window width")->check(CLI::Range(64, 16384))->capture_default_str();
     sub->add_option("--height", o->height, "Window height")->check(CLI::Range(64, 16384))->capture_default_str();
     sub->add_flag("--no-vsync", o->noVsync, "Do not wait for the display's refresh");
-    sub->add_option("--frames", o->frames, "Quit after this many frames (0 = run until closed)")->check(CLI::NonNegativeNumber);
+    sub->add_option("--frames", o->frames, "Quit after this many frames (0 = run until closed)")->check(kNonNegative);
     sub->add_option("--screenshot", o->screenshot, "Write the last frame to this PNG (with --frames)");
     sub->add_option("--record", o->record, "Tilesets: record the camera as a path JSON (written at exit; R toggles)");
     addTilesetOptions(*sub, o->tiles);
