@@ -1,8 +1,9 @@
 #version 450 core
 // Lambert sun + hemisphere ambient, texture times base colour, exponential-squared distance fog.
 // Output is display-encoded, linear^(1/2.2); textures are stored in that encoding (GpuModelImpl.h).
-// Plain variant: the vertex stage lit the surface (vLight, base colour folded in, encoded), so a fragment
-// is the texel times vLight: (albedo * light)^(1/2.2) = albedo^(1/2.2) * light^(1/2.2), no decode, no pow.
+// Plain variant: the vertex stage lit the surface (vColor: base colour folded in, encoded; times the flat
+// colour of point-UV triangles and untextured primitives, a = 1), so a fragment is vColor or the texel
+// times it: (albedo * light)^(1/2.2) = albedo^(1/2.2) * light^(1/2.2), no decode, no pow.
 // CITYLOD_FOG: the variant with fog, and the one Renderer draws debug tints and double-sided surfaces
 // with (uFogDensity 0 leaves the fog term out exactly): decodes the texel and lights each fragment in linear
 // light, then encodes at the end.
@@ -13,10 +14,10 @@ in vec2 vUv;
 #ifdef CITYLOD_FOG
 in vec3 vNormal;
 in vec3 vViewPos;
-#else
-in vec3 vLight;
-#endif
 flat in vec4 vFlatColor;
+#else
+in vec4 vColor;  // mesh.vert: the light (times the flat colour when a = 1)
+#endif
 
 uniform vec4 uBaseColor;
 uniform vec4 uTint;  // debug colour (rgb, linear) replacing uTint.a of the albedo; a = 0 leaves it
@@ -42,9 +43,7 @@ void main() {
     if (uScreenDoor.y > 0.5 ? b < 1.0 - uScreenDoor.x : b >= uScreenDoor.x) discard;
 #endif
 #ifndef CITYLOD_FOG
-    vec3 texel = vec3(1.0);
-    if (uHasTexture) texel = vFlatColor.a > 0.5 ? vFlatColor.rgb : texture(uTexture, vUv).rgb;
-    fragColor = vec4(texel * vLight, 1.0);
+    fragColor = vec4(vColor.a > 0.5 ? vColor.rgb : texture(uTexture, vUv).rgb * vColor.rgb, 1.0);
 #else
     vec3 n = normalize(vNormal);
     if (!gl_FrontFacing) n = -n;

@@ -275,6 +275,33 @@ TEST(Golden, VertexLitPlainVariantMatchesPerFragmentLighting) {
         << "the textures did not show";
 }
 
+// The same with the brick boxes' UVs all on one point, so every brick triangle is point-UV and drawn with
+// its vertex colour (TextureLevels.h): the plain variant multiplies that colour by the vertex light before
+// interpolating (mesh.vert vColor), the fog variant lights it per fragment. A colour left unlit, or lit
+// twice, moves the brick faces by tens of levels; the ground keeps sampling its checker.
+TEST(Golden, VertexLitFlatColoursMatchPerFragmentLighting) {
+    CITYLOD_REQUIRE_GL();
+    Scene scene = makeBoxesScene();
+    std::size_t pointUv = 0;
+    for (MeshPrimitive& p : scene.primitives) {
+        if (p.material < 0 || scene.materials[std::size_t(p.material)].name != "brick") continue;
+        for (glm::vec2& uv : p.uvs) uv = glm::vec2(0.3f, 0.6f);
+        pointUv += p.triangleCount();
+    }
+    ASSERT_GT(pointUv, 0u) << "no brick primitive in the boxes scene";
+    Scene doubleSided = scene;
+    for (SceneMaterial& m : doubleSided.materials) m.doubleSided = true;
+    const Image vertexLit = render(scene, boxesCamera(), kW, kH);
+    const Image fragmentLit = render(doubleSided, boxesCamera(), kW, kH);
+    ASSERT_FALSE(vertexLit.empty());
+    const test::ImageComparison c = test::compareImages(vertexLit, fragmentLit, test::ImageTolerance{3, 0.002, 0.2});
+    EXPECT_TRUE(c.passed) << c.summary();
+    // The flat colour shows: the brick faces are no longer the textured picture.
+    const Image textured = render(makeBoxesScene(), boxesCamera(), kW, kH);
+    EXPECT_GT(test::compareImages(textured, vertexLit, test::ImageTolerance{8, 0.0, 100.0}).differingShare, 0.01)
+        << "the point UVs did not change the bricks";
+}
+
 // The cross-fade's screen door (DrawOptions::coverage, mesh.frag CITYLOD_SCREEN_DOOR): two draws of
 // one model whose coverages sum to 1, one of them the complement, keep disjoint pixel sets that
 // together are every pixel, so they compose the opaque image; one draw alone at coverage 1/4 keeps
