@@ -6,8 +6,9 @@
 // which a software rasterizer pays for on every vertex it shades (docs/benchmarks.md, session 9).
 // Lighting: the plain variant lights each vertex here and hands the fragment stage the light already in the
 // display encoding (linear^(1/2.2), GpuModelImpl.h kDisplayGamma), with the base colour folded in; the
-// fragment only multiplies it by the display-encoded texel (or takes it as it is, vColor below). Our surfaces are flat-faced, so a vertex's
-// light is its face's light and the image is the per-pixel one (curved surfaces get Gouraud shading).
+// fragment multiplies it by the display-encoded texel or, where no texel is fetched, takes it as it is
+// (vColor below). Our surfaces are flat-faced, so a vertex's light is its face's light and the image is the
+// per-pixel one (curved surfaces get Gouraud shading).
 // The fog variant (also drawn for debug tints and double-sided surfaces, Renderer.cpp) passes the normal
 // and lights each fragment in linear light as before.
 layout(location = 0) in vec3 aPosition;

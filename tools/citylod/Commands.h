@@ -16,8 +16,8 @@ namespace citylod::cli {
 using Command = std::function<Result<void>()>;
 
 // Number checks for options, with a short message ("--fog: must be a number >= 0, not '-1'"): CLI11's
-// NonNegativeNumber and PositiveNumber spell out their range up to DBL_MAX in full. An empty string is
-// passed through (CLI11 reports a missing value itself).
+// NonNegativeNumber and PositiveNumber spell out their range up to DBL_MAX in full. Text that is not a
+// whole finite number (empty, "abc", "1x", "1e400") is refused too.
 inline std::string checkNumber(const std::string& text, bool zeroAllowed) {
     const char* begin = text.c_str();
     char* end = nullptr;
