@@ -74,6 +74,7 @@ add_library(citylod_engine
   src/lod/OccludeeTree.cpp
   src/lod/FacingClasses.cpp
   src/lod/CrossFade.cpp
+  src/lod/FrameBudget.cpp
   src/render/CameraPath.cpp
   src/render/TileRenderer.cpp
   src/stream/TileStreamer.cpp

@@ -29,7 +29,7 @@ citylod_test_suite(citylod_unit_tests LABEL unit
           unit/test_image_compare.cpp unit/test_gltf_reader.cpp unit/test_shader_log.cpp
           unit/test_tileset_conformance.cpp unit/test_tileset.cpp unit/test_lod_selector.cpp unit/test_occlusion.cpp
           unit/test_camera_path.cpp unit/test_stream.cpp unit/test_section.cpp unit/test_section_pick.cpp unit/test_section_gizmo.cpp unit/test_geodesy.cpp
-          unit/test_bench.cpp unit/test_gltf_draco.cpp unit/test_tileset_implicit.cpp unit/test_texture_levels.cpp unit/test_facing_classes.cpp unit/test_cross_fade.cpp
+          unit/test_bench.cpp unit/test_gltf_draco.cpp unit/test_tileset_implicit.cpp unit/test_texture_levels.cpp unit/test_facing_classes.cpp unit/test_cross_fade.cpp unit/test_frame_budget.cpp
   LIBS citylod::engine citylod::bench nlohmann_json::nlohmann_json)
 target_include_directories(citylod_unit_tests PRIVATE ${CMAKE_SOURCE_DIR}/engine/src)
 if(CITYLOD_USE_DRACO)  # engine/CMakeLists.txt: core decodes Draco through citylod_draco, else refuses it by name

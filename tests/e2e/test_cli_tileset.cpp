@@ -109,13 +109,16 @@ TEST(CliTileset, PathThenImageSequence) {
     const auto rows = lines(std::string(csv->begin(), csv->end()));
     ASSERT_EQ(rows.size(), 5u);
     EXPECT_EQ(rows[0].rfind("frame,path_s,wall_ms,", 0), 0u) << rows[0];
-    EXPECT_NE(rows[0].find(",worker_cpu_ms,fading_in,fading_out,changed_share"), std::string::npos) << rows[0];
+    EXPECT_NE(rows[0].find(",worker_cpu_ms,fading_in,fading_out,changed_share,threshold_scale"), std::string::npos) << rows[0];
     for (int i = 1; i < 5; ++i) {
         EXPECT_EQ(rows[std::size_t(i)].rfind(std::to_string(i - 1) + ",", 0), 0u) << rows[std::size_t(i)];
-        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 22) << rows[std::size_t(i)];
-        // No previous image for the first frame; a share in [0, 1] for the others.
+        EXPECT_EQ(std::count(rows[std::size_t(i)].begin(), rows[std::size_t(i)].end(), ','), 23) << rows[std::size_t(i)];
+        // No previous image for the first frame; a share in [0, 1] for the others. Without --frame-budget
+        // the threshold factor (the last column) is 1.
         const std::string row = rows[std::size_t(i)];
-        const double changed = std::stod(row.substr(row.rfind(',') + 1));
+        const std::size_t last = row.rfind(',');
+        EXPECT_EQ(std::stod(row.substr(last + 1)), 1.0) << row;
+        const double changed = std::stod(row.substr(row.rfind(',', last - 1) + 1));
         if (i == 1) EXPECT_EQ(changed, -1.0) << row;
         else EXPECT_TRUE(changed >= 0.0 && changed <= 1.0) << row;
     }
@@ -149,6 +152,30 @@ TEST(CliTileset, RealtimePlaysThePathByTheClock) {
     // Real time does not wait for tiles, and needs a path.
     EXPECT_EQ(runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "1", "--settle-each"}, false).exitCode, 2);
     EXPECT_EQ(runCitylod({"render", dir.string(), "--realtime", "1"}, false).exitCode, 2);
+}
+
+TEST(CliTileset, RealtimeWithAFrameBudgetRaisesTheThresholdAndSaysSo) {
+    // Every frame takes longer than 0.01 ms, so the factor grows from 1 on the first frame (nothing to
+    // measure yet) at 3 per second of frames (each counted as at most 0.1 s) in ln s, and reaches the cap
+    // of 2 (ln 2 = 0.69) within a quarter of a second of frames; the summary line counts the raised frames.
+    const fs::path dir = makeTileset("cli-tileset-budget");
+    const fs::path path = fs::path(testOutputDir()) / "cli-tileset-budget.json";
+    ASSERT_EQ(runCitylod({"path", dir.string(), "--out", path.string()}, false).exitCode, 0);
+    const fs::path log = fs::path(testOutputDir()) / "cli-tileset-budget.csv";
+    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "1", "--no-images", "--width", "96",
+                         "--height", "64", "--frame-budget", "0.01", "--frame-budget-max-scale", "2", "--frame-log",
+                         log.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("frame budget 0.01 ms: the threshold was raised on "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("at most 2.00x (tau 240 instead of 120)"), std::string::npos) << r.out;
+    auto csv = readFileBytes(log);
+    ASSERT_TRUE(csv.ok());
+    const auto rows = lines(std::string(csv->begin(), csv->end()));
+    ASSERT_GE(rows.size(), 3u);
+    const auto factor = [](const std::string& row) { return std::stod(row.substr(row.rfind(',') + 1)); };
+    EXPECT_EQ(factor(rows[1]), 1.0) << rows[1];
+    EXPECT_NEAR(factor(rows.back()), 2.0, 1e-4) << rows.back();
+    EXPECT_EQ(runCitylod({"render", dir.string(), "--frame-budget", "-1"}, false).exitCode, 2);
 }
 
 TEST(CliTileset, SettledPathWithRepeatTimesEveryCamera) {

@@ -553,3 +553,47 @@ TEST(TilesetRender, CrossFadeDissolvesACoarseningWithoutHoles) {
     const ImageComparison same = compareImages(afterImage, plain.image, ImageTolerance{8, 0.0, 0.005});
     EXPECT_TRUE(same.passed) << "after the fade the image should be the plain tau = 400 one: " << same.summary();
 }
+
+// Frame budget (TilesetViewOptions::frameBudget, FrameBudget.h): frames 100 ms apart against a 1 ms budget
+// are each far over it, so ln s grows by raisePerSecond (3) times the 0.1 s a frame counts for: 0.3 a frame,
+// ln 8 = 2.08 after seven. At tau = 60 * 8 = 480 this view draws only the root (as tau = 400 does in
+// ColourByLevelIsCoarserWithLargerTau). The root is resident (ancestors are preloaded), so it is drawn at
+// once; and because texture trimming keeps reading the configured tau, nothing is re-prepared, where
+// setting tau = 400 itself refreshes tiles (RaisingTauRefreshesTrimmedTiles). Turning the budget off brings
+// the configured tau back on the next frame.
+TEST(TilesetRender, FrameBudgetCoarsensSlowFramesWithoutRefreshingTextures) {
+    CITYLOD_REQUIRE_GL();
+    TestTilesetOptions o;
+    o.textured = true;
+    const auto dir = tilesetDir("tileset-frame-budget", o);
+    auto fb = gl::Framebuffer::create(kW, kH);
+    auto renderer = Renderer::create();
+    ASSERT_TRUE(fb.ok() && renderer.ok());
+    TilesetViewOptions fine = texturedView(60.0, true);
+    auto view = TilesetView::open(dir, *renderer, fine);
+    ASSERT_TRUE(view.ok()) << view.error().message;
+    ASSERT_TRUE(settle(**view, *fb, blockCamera()));
+    const TilesetFrameStats settled = (*view)->stats();
+    ASSERT_EQ(settled.nodesPerLevel[0], 16u);
+    EXPECT_EQ(settled.thresholdScale, 1.0);
+
+    TilesetViewOptions budgeted = fine;
+    budgeted.frameBudget.budgetMs = 1.0;
+    budgeted.frameBudget.maxScale = 8.0;
+    (*view)->setOptions(budgeted);
+    TilesetFrameStats s;
+    for (int i = 0; i < 12; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        s = (*view)->frame(fb->id(), {kW, kH}, blockCamera(), greySky());
+    }
+    EXPECT_NEAR(s.thresholdScale, 8.0, 1e-9);
+    EXPECT_EQ(s.drawnNodes, 1u);
+    EXPECT_EQ(s.nodesPerLevel[2], 1u);
+    EXPECT_EQ((*view)->streamer().stats().refreshedTotal, 0u);
+    EXPECT_EQ(s.refreshing, 0u);
+
+    (*view)->setOptions(fine);
+    ASSERT_TRUE(settle(**view, *fb, blockCamera()));
+    EXPECT_EQ((*view)->stats().thresholdScale, 1.0);
+    EXPECT_EQ((*view)->stats().nodesPerLevel[0], 16u);
+}

@@ -44,6 +44,8 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
     v.stream.byteBudget = static_cast<std::size_t>(memoryMiB * 1024.0 * 1024.0);
     v.stream.workerThreads = workers;
     v.crossFadeFrames = crossFadeFrames;
+    v.frameBudget.budgetMs = frameBudgetMs;
+    v.frameBudget.maxScale = frameBudgetMaxScale;
     return v;
 }
 
@@ -83,6 +85,15 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
                                                       "(screen-door dither between the node that leaves and the ones "
                                                       "that replace it; both are drawn meanwhile). 0: switches pop")
         ->check(CLI::Range(0u, 240u))->capture_default_str();
+    app.add_option("--frame-budget", o.frameBudgetMs,
+                   "Tilesets: hold frames near this many milliseconds: while the smoothed frame time is over it the "
+                   "threshold (--tau or --sse) is raised, up to --frame-budget-max-scale times, and while it is under "
+                   "0.8 of it the threshold returns to its setting. It reads the wall time between frames, so it is "
+                   "for real-time play (view, render --realtime). 0: off")
+        ->check(kNonNegative)->capture_default_str();
+    app.add_option("--frame-budget-max-scale", o.frameBudgetMaxScale,
+                   "Tilesets: with --frame-budget, the largest factor on the threshold")
+        ->check(CLI::Range(1.0, 64.0))->capture_default_str();
 }
 
 bool isTilesetArgument(const std::string& argument) {

@@ -25,6 +25,8 @@ struct TilesetCliOptions {
     unsigned maxDrawLevel = 65535;    // nodes above this level are always refined (LodOptions::maxDrawLevel)
     std::string occlusion = "on";     // on | off (TilesetViewOptions::occlusionCulling)
     unsigned crossFadeFrames = 0;     // TilesetViewOptions::crossFadeFrames (0: off)
+    double frameBudgetMs = 0.0;       // TilesetViewOptions::frameBudget.budgetMs (0: off)
+    double frameBudgetMaxScale = 4.0; // TilesetViewOptions::frameBudget.maxScale
 
     Result<TilesetViewOptions> toViewOptions() const;
 };

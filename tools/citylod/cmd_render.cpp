@@ -194,6 +194,26 @@ void printTilesetFrame(const TilesetFrameStats& s) {
         std::printf("occlusion culling: %u of the %u nodes hidden (%llu triangles not drawn); depth read-back %.2f ms, box tests %.2f ms\n",
                     s.occludedNodes, s.drawnNodes, static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs,
                     s.occlusionTestMs);
+    if (s.thresholdScale > 1.0)
+        std::printf("frame budget: the threshold is %.2fx its setting this frame\n", s.thresholdScale);
+}
+
+// How much --frame-budget coarsened the path: on how many frames it raised the threshold, and how far.
+void printFrameBudget(const std::vector<double>& scales, const TilesetViewOptions& options) {
+    std::size_t raised = 0, halfAgain = 0;
+    double highest = 1.0;
+    for (double s : scales) {
+        raised += s > 1.0;
+        halfAgain += s >= 1.5;
+        highest = std::max(highest, s);
+    }
+    const bool pixels = options.lod.metric == LodMetric::ScreenPixels;
+    const double threshold = pixels ? options.lod.pixelThreshold : options.lod.sseThreshold;
+    const double share = scales.empty() ? 0.0 : 100.0 / double(scales.size());
+    std::printf("frame budget %g ms: the threshold was raised on %zu of the %zu frames (%.2f %%), on %zu (%.2f %%) by 1.5x "
+                "or more, at most %.2fx (%s %.0f instead of %.0f)\n",
+                options.frameBudget.budgetMs, raised, scales.size(), share * double(raised), halfAgain,
+                share * double(halfAgain), highest, pixels ? "tau" : "sse", threshold * highest, threshold);
 }
 
 // Issue 7's pacing target, as the frame log would show it: frames after the warm-up over 3x the median.
@@ -256,6 +276,7 @@ Result<void> runTileset(const RenderOptions& o) {
         if (!o.noImages) std::filesystem::create_directories(outDir, ec);
         if (ec) return makeError(ErrorCode::Io, outDir.string() + ": cannot create folder: " + ec.message());
         std::vector<double> wall, pathAt;  // per frame: time (ms) and where on the path (s)
+        std::vector<double> thresholdScale;  // per frame: the frame budget's factor (1 without --frame-budget)
         wall.reserve(std::size_t(o.frames));
         // One CSV row per frame, flushed as it happens, so a long or stalled run can be watched live.
         std::FILE* log = nullptr;
@@ -265,7 +286,7 @@ Result<void> runTileset(const RenderOptions& o) {
             std::fprintf(log, "frame,path_s,wall_ms,frame_cpu_ms,select_ms,upload_ms,triangles,draws,nodes,"
                               "resident_mib,loads_in_flight,queued,max_level,occluded_nodes,occluded_triangles,"
                               "readback_ms,occlusion_test_ms,facing_away_triangles,index_runs,worker_cpu_ms,fading_in,fading_out,"
-                              "changed_share\n");
+                              "changed_share,threshold_scale\n");
         }
         struct CloseLog { std::FILE* f; ~CloseLog() { if (f) std::fclose(f); } } closeLog{log};
         // --realtime: each frame shows the camera where the path has it after the wall-clock time elapsed
@@ -305,6 +326,7 @@ Result<void> runTileset(const RenderOptions& o) {
             std::nth_element(held.begin(), held.begin() + std::ptrdiff_t(held.size() / 2), held.end());
             wall.push_back(held[held.size() / 2]);
             pathAt.push_back(t - cameraPath->startTime());
+            thresholdScale.push_back(v.stats().thresholdScale);
             // Decoding on the worker threads during this frame: on a machine with as many cores as
             // llvmpipe has threads, it is CPU time the frame did not get (docs/benchmarks.md, session 10).
             const double workerCpuMs = 1000.0 * (v.streamer().workerCpuSeconds() - workerCpuBefore);
@@ -324,13 +346,14 @@ Result<void> runTileset(const RenderOptions& o) {
                 int maxLevel = 0;
                 for (int l = 0; l < kStatLevels; ++l)
                     if (s.nodesPerLevel[std::size_t(l)]) maxLevel = l;
-                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f,%zu,%zu,%.3f,%u,%u,%.5f\n", f,
+                std::fprintf(log, "%d,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%zu,%u,%.1f,%u,%u,%d,%u,%llu,%.3f,%.3f,%zu,%zu,%.3f,%u,%u,%.5f,%.4f\n", f,
                              t - cameraPath->startTime(), wall.back(), s.frameCpuMs, s.selectMs, s.uploadMs,
                              s.render.triangles + s.render.backFacingTriangles, s.render.draws, s.drawnNodes,
                              double(s.residentBytes) / (1024.0 * 1024.0),
                              s.loadsInFlight, s.queued, maxLevel, s.occludedNodes,
                              static_cast<unsigned long long>(s.occludedTriangles), s.occlusionMs, s.occlusionTestMs,
-                             s.render.backFacingTriangles, s.render.runs, workerCpuMs, s.fadingIn, s.fadingOut, changed);
+                             s.render.backFacingTriangles, s.render.runs, workerCpuMs, s.fadingIn, s.fadingOut, changed,
+                             s.thresholdScale);
                 std::fflush(log);
             }
             if (!image) continue;
@@ -348,6 +371,7 @@ Result<void> runTileset(const RenderOptions& o) {
                     realtime ? " played in real time" : "", ws.mean, ws.median, ws.p95, ws.max,
                     ws.median > 0 ? 1000.0 / ws.median : 0.0);
         printFramePacing(framePacing(wall, pathAt, o.warmup), o.warmup);
+        if (v.options().frameBudget.budgetMs > 0.0) printFrameBudget(thresholdScale, v.options());
         if (!o.noImages) std::printf("wrote %d frames to %s\n", framesDrawn, outDir.string().c_str());
         return {};
     }
@@ -507,7 +531,8 @@ Command registerRender(CLI::App& app) {
                     "With --path: write one CSV row per frame (wall and CPU ms, selection, uploads, triangles, draws, "
                     "nodes, resident MiB, loads in flight, occlusion, triangles left out as facing away, index runs, CPU ms "
                     "of the decoding threads during the frame, nodes fading in and out, share of pixels changed by more "
-                    "than 32 levels since the previous frame or -1 with --no-images), flushed per frame");
+                    "than 32 levels since the previous frame or -1 with --no-images, the --frame-budget factor on the "
+                    "threshold), flushed per frame");
     sub->add_option("--settle-timeout", o->settleTimeout, "Tilesets: seconds to wait for the selection to complete")
         ->check(kPositive)->capture_default_str();
     sub->add_option("--section", o->sections,

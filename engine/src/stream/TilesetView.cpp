@@ -118,6 +118,7 @@ Result<std::unique_ptr<TilesetView>> TilesetView::open(TileTree tree, Renderer& 
                                                   options.stream);
     v->selection_.draw.reserve(v->tree_.nodes.size());
     v->crossFade_.setFrames(options.crossFadeFrames);
+    v->frameBudget_.setOptions(options.frameBudget);
     return v;
 }
 
@@ -129,6 +130,7 @@ void TilesetView::setOptions(const TilesetViewOptions& options) {
     selector_->setOptions(options.lod);
     streamer_->setOptions(options.stream);
     crossFade_.setFrames(options.crossFadeFrames);
+    frameBudget_.setOptions(options.frameBudget);
 }
 
 Box3 TilesetView::bounds() const { return nodeWorldBox(lod_.nodes[lod_.root]); }
@@ -303,15 +305,21 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     TilesetFrameStats& st = stats_;
     st = TilesetFrameStats{};
 
+    // The frame budget sees the time since the previous frame began: this view's work, the caller's
+    // present and whatever else the frame loop does.
+    if (frameBudget_.enabled() && lastFrameStart_ != Clock::time_point{})
+        frameBudget_.update(std::chrono::duration<double, std::milli>(start - lastFrameStart_).count());
+    lastFrameStart_ = start;
+    st.thresholdScale = frameBudget_.scale();
+
     const auto selectStart = Clock::now();
     const ViewState view = viewFromCamera(camera, std::max(extent.width, 1), std::max(extent.height, 1));
-    if (selector_->options().sectionPlanes.size() != settings.section.planes.size() ||
-        !std::equal(settings.section.planes.begin(), settings.section.planes.end(),
-                    selector_->options().sectionPlanes.begin(), [](const Plane& a, const Plane& b) {
-                        return a.normal == b.normal && a.d == b.d;
-                    })) {
-        LodOptions lod = selector_->options();
+    {
+        // The selector's options: the view's, with this frame's section planes and threshold factor.
+        LodOptions lod = options_.lod;
         lod.sectionPlanes = settings.section.planes;
+        lod.pixelThreshold *= st.thresholdScale;
+        lod.sseThreshold *= st.thresholdScale;
         selector_->setOptions(lod);
     }
     updateTextureBound(view);
@@ -400,7 +408,7 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
 }
 
 void TilesetView::updateTextureBound(const ViewState& view) {
-    const LodOptions& lod = selector_->options();
+    const LodOptions& lod = options_.lod;  // not the selector's: a frame budget's factor must not re-prepare
     TextureBound b;
     b.enabled = options_.trimTextures;
     b.metric = lod.metric;

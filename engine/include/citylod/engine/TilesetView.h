@@ -44,12 +44,14 @@
 #include "citylod/core/Tileset.h"
 #include "citylod/engine/CameraPath.h"
 #include "citylod/engine/CrossFade.h"
+#include "citylod/engine/FrameBudget.h"
 #include "citylod/engine/LodSelector.h"
 #include "citylod/engine/OcclusionBuffer.h"
 #include "citylod/engine/Renderer.h"
 #include "citylod/engine/TileStreamer.h"
 
 #include <array>
+#include <chrono>
 #include <filesystem>
 #include <memory>
 
@@ -76,6 +78,11 @@ struct TilesetViewOptions {
     bool trimTextures = true;        // texture levels by screen need (see the top of this file)
     // Dithered cross-fade of LoD switches over this many frames (CrossFade.h); 0: switches pop (default).
     std::uint32_t crossFadeFrames = 0;
+    // Frame budget (FrameBudget.h; budgetMs 0, the default, is off): the selector's threshold is lod's
+    // times the governor's factor, fed the wall time between the starts of successive frame() calls.
+    // Texture trimming keeps reading lod's own threshold, so a raised one never re-prepares resident
+    // tiles; nodes drawn larger than lod allows then sample their finest kept level.
+    FrameBudgetOptions frameBudget;
 };
 
 constexpr int kStatLevels = 16;  // nodesPerLevel entries; deeper levels count in the last one
@@ -101,6 +108,7 @@ struct TilesetFrameStats {
     double occlusionTestMs = 0.0;         // box tests of the draw set
     std::uint32_t fadingIn = 0;           // drawn nodes still fading in (crossFadeFrames > 0)
     std::uint32_t fadingOut = 0;          // nodes that left the draw set, drawn fading out
+    double thresholdScale = 1.0;          // the frame budget's factor on the threshold this frame (1: as set)
 };
 
 class TilesetView {
@@ -170,6 +178,8 @@ private:
     std::vector<std::vector<IndexRun>> runScratch_;  // per primitive, for Renderer::drawRuns
     std::uint32_t frameNumber_ = 0;
     CrossFade crossFade_;
+    FrameBudgetGovernor frameBudget_;
+    std::chrono::steady_clock::time_point lastFrameStart_{};  // default: no frame yet
     std::vector<std::uint32_t> keepResident_;  // draw set and fading-out nodes, for the streamer
     // One-pass frames after a probe that hid < 10 %: 15, doubled after each further such probe up to 120
     // (an open view far above the roofs, where every probe only costs its read-back), back to 15 once a
