@@ -157,12 +157,14 @@ TEST(CliTileset, RealtimePlaysThePathByTheClock) {
 TEST(CliTileset, RealtimeWithAFrameBudgetRaisesTheThresholdAndSaysSo) {
     // Every frame takes longer than 0.01 ms, so the factor grows from 1 on the first frame (nothing to
     // measure yet) at 3 per second of frames (each counted as at most 0.1 s) in ln s, and reaches the cap
-    // of 2 (ln 2 = 0.69) within a quarter of a second of frames; the summary line counts the raised frames.
+    // of 2 (ln 2 = 0.69) after a quarter of a second of frames, well inside the 2 s played; the summary
+    // line counts the raised frames. Without --realtime the budget is refused (it would time settling and
+    // image writing).
     const fs::path dir = makeTileset("cli-tileset-budget");
     const fs::path path = fs::path(testOutputDir()) / "cli-tileset-budget.json";
     ASSERT_EQ(runCitylod({"path", dir.string(), "--out", path.string()}, false).exitCode, 0);
     const fs::path log = fs::path(testOutputDir()) / "cli-tileset-budget.csv";
-    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "1", "--no-images", "--width", "96",
+    auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "2", "--no-images", "--width", "96",
                          "--height", "64", "--frame-budget", "0.01", "--frame-budget-max-scale", "2", "--frame-log",
                          log.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -176,6 +178,10 @@ TEST(CliTileset, RealtimeWithAFrameBudgetRaisesTheThresholdAndSaysSo) {
     EXPECT_EQ(factor(rows[1]), 1.0) << rows[1];
     EXPECT_NEAR(factor(rows.back()), 2.0, 1e-4) << rows.back();
     EXPECT_EQ(runCitylod({"render", dir.string(), "--frame-budget", "-1"}, false).exitCode, 2);
+    const auto refused = runCitylod({"render", dir.string(), "--path", path.string(), "--frames", "2", "--no-images",
+                                     "--frame-budget", "40"}, false);
+    EXPECT_EQ(refused.exitCode, 2);
+    EXPECT_NE(refused.err.find("--frame-budget needs --realtime"), std::string::npos) << refused.err;
 }
 
 TEST(CliTileset, SettledPathWithRepeatTimesEveryCamera) {

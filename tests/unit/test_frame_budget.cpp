@@ -85,8 +85,8 @@ TEST(FrameBudget, OneStallMovesTheScaleLittle) {
     FrameBudgetGovernor g(budget(45.0));
     run(g, 2.0, [](double) { return 20.0; });
     ASSERT_EQ(g.scale(), 1.0);
-    // A 2 s frame counts as one 100 ms frame: the average rises from 20 to 20 + (1 - e^-0.5) * 80 = 51 ms,
-    // 13 % over the budget, for a few frames, so ln s grows by a few hundredths and then relaxes.
+    // A 2 s frame counts as one 100 ms frame (twice the budget is 90 ms, less than the 0.1 s step): the
+    // average rises from 20 to 20 + (1 - e^-0.5) * 80 = 51.5 ms, 14 % over the budget, for a few frames, so ln s grows by a few hundredths and then relaxes.
     g.update(2000.0);
     double highest = g.scale();
     run(g, 3.0, [&](double s) {
@@ -95,6 +95,33 @@ TEST(FrameBudget, OneStallMovesTheScaleLittle) {
     });
     EXPECT_LE(highest, 1.1);
     EXPECT_EQ(g.scale(), 1.0);
+}
+
+TEST(FrameBudget, BudgetsLongerThanTheStepStillSeeTheirFrames) {
+    // A 150 ms budget (under 7 FPS) with 300 ms frames: each counts as a 0.1 s step but enters the average
+    // as itself (up to twice the budget, 300 ms), so the governor sees 100 % over and raises; frames at
+    // 100 ms (under 0.8 of 150 = 120) let it relax again.
+    FrameBudgetGovernor g(budget(150.0));
+    for (int i = 0; i < 20; ++i) g.update(300.0);
+    EXPECT_GT(g.scale(), 2.0);
+    EXPECT_NEAR(g.smoothedMs(), 300.0, 1e-6);
+    for (int i = 0; i < 100; ++i) g.update(100.0);
+    EXPECT_EQ(g.scale(), 1.0);
+}
+
+TEST(FrameBudget, NonsenseOptionsFallBackToSafeOnes) {
+    FrameBudgetOptions o = budget(40.0);
+    o.raisePerSecond = -3.0;      // would lower s while too slow
+    o.maxStepSeconds = -1.0;      // would run time backwards
+    o.maxScale = std::nan("");   // would remove the cap
+    FrameBudgetGovernor g(o);
+    for (int i = 0; i < 50; ++i) EXPECT_EQ(g.update(200.0), 1.0);
+    EXPECT_EQ(g.options().maxScale, 1.0);
+    EXPECT_EQ(g.options().raisePerSecond, 0.0);
+    o = budget(40.0);
+    o.relaxBelow = 3.0;           // a dead band above the budget
+    g.setOptions(o);
+    EXPECT_EQ(g.options().relaxBelow, 1.0);
 }
 
 TEST(FrameBudget, RatesArePerSecondOfFramesNotPerFrame) {

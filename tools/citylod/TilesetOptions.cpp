@@ -89,7 +89,8 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
                    "Tilesets: hold frames near this many milliseconds: while the smoothed frame time is over it the "
                    "threshold (--tau or --sse) is raised, up to --frame-budget-max-scale times, and while it is under "
                    "0.8 of it the threshold returns to its setting. It reads the wall time between frames, so it is "
-                   "for real-time play (view, render --realtime). 0: off")
+                   "for real-time play (view; render only with --realtime, where writing images counts as frame "
+                   "time). With vsync keep it above the refresh period. 0: off")
         ->check(kNonNegative)->capture_default_str();
     app.add_option("--frame-budget-max-scale", o.frameBudgetMaxScale,
                    "Tilesets: with --frame-budget, the largest factor on the threshold")

@@ -248,12 +248,15 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         changed |= ImGui::Combo("debug", &debug, "none\0colour by level\0bounding volumes\0wireframe\0");
         ImGui::Checkbox("wireframe overlay (all views)", &wireframeOverlay);
         changed |= ImGui::Checkbox("occlusion culling", &options.occlusionCulling);
-        // Frame budget (FrameBudget.h): 0 is off; the slider's top is a 5 FPS floor.
+        // Frame budget (FrameBudget.h): 0 is off; the slider's top is a 5 FPS floor. Under vsync a budget
+        // below the refresh period can never be met, so it would hold the threshold at its cap.
         float budget = float(options.frameBudget.budgetMs);
         if (ImGui::SliderFloat("frame budget (ms, 0 off)", &budget, 0.0f, 200.0f, "%.0f")) {
             options.frameBudget.budgetMs = std::max(0.0f, budget);
             changed = true;
         }
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("raise tau while frames average over this; with vsync keep it above the refresh period");
         if (options.frameBudget.budgetMs > 0.0)
             ImGui::Text("  threshold now %.2fx: %s %.0f", st.thresholdScale, metric == 0 ? "tau" : "SSE",
                         (metric == 0 ? tau : sse) * st.thresholdScale);

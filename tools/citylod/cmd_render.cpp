@@ -211,9 +211,9 @@ void printFrameBudget(const std::vector<double>& scales, const TilesetViewOption
     const double threshold = pixels ? options.lod.pixelThreshold : options.lod.sseThreshold;
     const double share = scales.empty() ? 0.0 : 100.0 / double(scales.size());
     std::printf("frame budget %g ms: the threshold was raised on %zu of the %zu frames (%.2f %%), on %zu (%.2f %%) by 1.5x "
-                "or more, at most %.2fx (%s %.0f instead of %.0f)\n",
+                "or more, at most %.2fx (%s %g instead of %g)\n",
                 options.frameBudget.budgetMs, raised, scales.size(), share * double(raised), halfAgain,
-                share * double(halfAgain), highest, pixels ? "tau" : "sse", threshold * highest, threshold);
+                share * double(halfAgain), highest, pixels ? "tau" : "SSE", threshold * highest, threshold);
 }
 
 // Issue 7's pacing target, as the frame log would show it: frames after the warm-up over 3x the median.
@@ -236,6 +236,9 @@ Result<void> runTileset(const RenderOptions& o) {
     if (o.realtime >= 0.0 && o.settleEach)
         return makeError(ErrorCode::InvalidInput, "--realtime and --settle-each exclude each other: real time "
                                                   "does not wait for tiles");
+    if (o.tiles.frameBudgetMs > 0.0 && o.realtime < 0.0)
+        return makeError(ErrorCode::InvalidInput, "--frame-budget needs --realtime: it reads the wall time between "
+                                                  "frames, which the other modes spend settling and writing images");
     if (o.repeat > 1 && !o.settleEach)
         return makeError(ErrorCode::InvalidInput, "--repeat needs --settle-each (it times a held camera after its "
                                                   "selection completed)");

@@ -8,6 +8,16 @@ namespace citylod {
 
 void FrameBudgetGovernor::setOptions(const FrameBudgetOptions& options) {
     options_ = options;
+    // Settings that would break the rules below fall back to their safe edge: no negative rates or steps,
+    // relaxBelow within [0, 1] (the band never reaches above the budget), a cap of at least 1 (NaN: 1).
+    const auto atLeastZero = [](double v) { return std::isfinite(v) ? std::max(v, 0.0) : 0.0; };
+    options_.raisePerSecond = atLeastZero(options_.raisePerSecond);
+    options_.relaxPerSecond = atLeastZero(options_.relaxPerSecond);
+    options_.maxStepSeconds = atLeastZero(options_.maxStepSeconds);
+    options_.smoothingSeconds = atLeastZero(options_.smoothingSeconds);
+    options_.relaxBelow = std::isfinite(options_.relaxBelow) ? std::clamp(options_.relaxBelow, 0.0, 1.0) : 0.8;
+    options_.maxScale = std::isfinite(options_.maxScale) ? std::max(options_.maxScale, 1.0) : 1.0;
+    if (!std::isfinite(options_.budgetMs)) options_.budgetMs = 0.0;
     if (!enabled()) reset();
     // A lower cap applies at once.
     const double cap = std::log(std::max(options_.maxScale, 1.0));
@@ -24,10 +34,11 @@ void FrameBudgetGovernor::reset() {
 
 double FrameBudgetGovernor::update(double frameMs) {
     if (!enabled() || !std::isfinite(frameMs) || frameMs < 0.0) return scale_;
-    // A stall (a long load, the window being dragged) counts as one frame of maxStepSeconds, in the time
-    // step and in the average, so it moves the threshold little.
+    // A stall (a long load, the window being dragged) counts as one frame of maxStepSeconds, and enters
+    // the average as no more than twice the budget (where the raise saturates) or the step, whichever is
+    // longer, so it moves the threshold little; budgets past the step still see their frames.
     const double dt = std::min(frameMs / 1000.0, options_.maxStepSeconds);
-    frameMs = 1000.0 * dt;
+    frameMs = std::min(frameMs, std::max(1000.0 * options_.maxStepSeconds, 2.0 * options_.budgetMs));
     if (!primed_) {
         smoothedMs_ = frameMs;
         primed_ = true;

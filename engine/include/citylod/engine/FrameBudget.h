@@ -9,7 +9,8 @@
 // Why: on a software rasterizer a view of the whole district (every building a box a few pixels wide)
 // costs about three times a street view at τ = 120, because the rasterizer pays per visible triangle
 // (docs/benchmarks.md, "Frame budget"). The governor trades those views' detail for an even frame rate,
-// and only while the machine cannot keep up: on a GPU it never engages.
+// and only while the frames do not fit the budget: where they do (on a GPU, say) it never engages. With
+// vsync a frame never takes less than the refresh period, so a budget below it raises s to maxScale.
 //
 // Contract:
 //  - update(frameMs) is called once per shown frame with that frame's wall time in milliseconds (the
@@ -22,7 +23,10 @@
 //    configured threshold exactly). In between it holds: the dead band keeps a view whose frames sit
 //    just under the budget from switching nodes back and forth.
 //  - Time is the frames' own (frameMs), so the rates hold at any frame rate and nothing here reads a
-//    clock. A frame longer than maxStepSeconds counts as that long, in the step and in the average.
+//    clock. A frame longer than maxStepSeconds counts as that long in the time step, and enters the
+//    average as at most max(maxStepSeconds, 2·budget): one stall moves s little.
+//  - setOptions clamps nonsense: negative or non-finite rates and steps to 0, relaxBelow into [0, 1],
+//    maxScale to at least 1 (non-finite: 1).
 //  - Non-finite or negative frame times are ignored.
 
 namespace citylod {
@@ -39,7 +43,7 @@ struct FrameBudgetOptions {
 
 class FrameBudgetGovernor {
 public:
-    explicit FrameBudgetGovernor(const FrameBudgetOptions& options = {}) : options_(options) {}
+    explicit FrameBudgetGovernor(const FrameBudgetOptions& options = {}) { setOptions(options); }
 
     // Keeps the state (a budget slider does not restart from the configured threshold); a budget <= 0
     // resets it.
