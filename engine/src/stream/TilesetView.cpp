@@ -315,9 +315,11 @@ const TilesetFrameStats& TilesetView::frame(unsigned framebuffer, Extent extent,
     const auto selectStart = Clock::now();
     const ViewState view = viewFromCamera(camera, std::max(extent.width, 1), std::max(extent.height, 1));
     {
-        // The selector's options: the view's, with this frame's section planes and threshold factor.
-        LodOptions lod = options_.lod;
-        lod.sectionPlanes = settings.section.planes;
+        // The selector's options: the view's, with this frame's section planes and threshold factor. Copied
+        // through a member, so the plane vectors keep their capacity and a frame allocates nothing here.
+        LodOptions& lod = selectorOptions_;
+        lod = options_.lod;
+        lod.sectionPlanes.assign(settings.section.planes.begin(), settings.section.planes.end());
         lod.pixelThreshold *= st.thresholdScale;
         lod.sseThreshold *= st.thresholdScale;
         selector_->setOptions(lod);

@@ -179,6 +179,7 @@ private:
     std::uint32_t frameNumber_ = 0;
     CrossFade crossFade_;
     FrameBudgetGovernor frameBudget_;
+    LodOptions selectorOptions_;  // what frame() hands the selector, reused
     std::chrono::steady_clock::time_point lastFrameStart_{};  // default: no frame yet
     std::vector<std::uint32_t> keepResident_;  // draw set and fading-out nodes, for the streamer
     // One-pass frames after a probe that hid < 10 %: 15, doubled after each further such probe up to 120
