@@ -43,7 +43,7 @@ pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 find_package(PROJ REQUIRED CONFIG)
 find_package(TBB REQUIRED)
 find_package(meshoptimizer REQUIRED)
-find_package(JPEG REQUIRED)  # libjpeg-turbo: atlas encoding (SIMD, ~5x stb_image_write)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: atlas encoding (SIMD, ~5x stb_image_write) and decoding on the streaming workers
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 

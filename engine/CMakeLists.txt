@@ -3,6 +3,7 @@ add_library(citylod_core
   src/core/Result.cpp
   src/core/FileIo.cpp
   src/core/Image.cpp
+  src/core/JpegDecode.cpp
   src/core/Scene.cpp
   src/core/Semantics.cpp
   src/core/TestScenes.cpp
@@ -23,7 +24,7 @@ citylod_target(citylod_core)
 target_include_directories(citylod_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(citylod_core
   PUBLIC glm::glm spdlog::spdlog
-  PRIVATE TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::STB nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer JPEG::JPEG)
 target_compile_definitions(citylod_core PUBLIC GLM_FORCE_XYZW_ONLY)
 # Draco (KHR_draco_mesh_compression): GltfDraco.cpp decodes it through citylod_draco, a shared library of
 # its own (src/core/DracoCodec.h says why): Debian's libdraco (1.5.5) bundles its own tinygltf (another

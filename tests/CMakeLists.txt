@@ -46,7 +46,7 @@ file(GLOB CITYLOD_PREPROCESS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 citylod_test_suite(citylod_preprocess_tests LABEL unit
   SOURCES ${CITYLOD_PREPROCESS_TESTS}
   LIBS citylod::preprocess)
-target_include_directories(citylod_preprocess_tests PRIVATE ${CMAKE_SOURCE_DIR}/preprocess/src)
+target_include_directories(citylod_preprocess_tests PRIVATE ${CMAKE_SOURCE_DIR}/preprocess/src ${CMAKE_SOURCE_DIR}/engine/src)  # test_jpeg_decode: core/JpegDecode.h
 
 citylod_test_suite(citylod_gl_tests LABEL gl
   SOURCES gl/test_platform.cpp gl/test_gl_objects.cpp gl/test_golden.cpp gl/test_tileset_render.cpp ${CITYLOD_EXTRA_GL_TESTS}
@@ -86,6 +86,6 @@ if(CITYLOD_BENCH_SOURCES)
   add_executable(citylod_benchmarks ${CITYLOD_BENCH_SOURCES})
   citylod_target(citylod_benchmarks)
   target_link_libraries(citylod_benchmarks PRIVATE citylod::engine citylod::preprocess citylod_test_support
-                                                   benchmark::benchmark_main)
+                                                   PkgConfig::STB benchmark::benchmark_main)  # bench_jpeg_decode compares stb_image
   target_include_directories(citylod_benchmarks PRIVATE ${CMAKE_SOURCE_DIR}/engine/src ${CMAKE_SOURCE_DIR}/preprocess/src)
 endif()

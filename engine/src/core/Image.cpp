@@ -2,12 +2,15 @@
 
 #include "citylod/core/FileIo.h"
 
+#include "JpegDecode.h"
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
 #include <climits>
 #include <cstring>
+#include <optional>
 
 namespace citylod {
 
@@ -23,9 +26,18 @@ Image makeImage(int width, int height, int channels, std::uint8_t fill) {
 Result<Image> decodeImage(std::span<const std::uint8_t> encoded, const std::string& what, int desiredChannels) {
     if (encoded.empty()) return makeError(ErrorCode::InvalidInput, what + ": empty image data");
     if (encoded.size() > std::size_t(INT_MAX)) return makeError(ErrorCode::Unsupported, what + ": image too large");
+    // JPEG (tile atlases) through libjpeg-turbo, 1.37x as fast as stb_image (JpegDecode.cpp); a file
+    // it finds damaged or cannot convert (CMYK) gets stb_image's try, as every image had before.
+    std::optional<Error> jpegError;
+    if (looksLikeJpeg(encoded) && desiredChannels != 2) {
+        auto jpeg = decodeJpeg(encoded, what, desiredChannels);
+        if (jpeg || jpeg.error().code != ErrorCode::InvalidInput) return jpeg;  // decoded, or refused for its size
+        jpegError = jpeg.error();
+    }
     int w = 0, h = 0, n = 0;
     stbi_uc* data = stbi_load_from_memory(encoded.data(), int(encoded.size()), &w, &h, &n, desiredChannels);
     if (!data) {
+        if (jpegError) return *jpegError;
         return makeError(ErrorCode::InvalidInput,
                          what + ": cannot decode image: " + (stbi_failure_reason() ? stbi_failure_reason() : "?"));
     }

@@ -1,5 +1,5 @@
 #pragma once
-// CPU-side 8-bit images: decoding (PNG/JPEG/... through stb_image), PNG writing (atomic) and small helpers
+// CPU-side 8-bit images: decoding (JPEG through libjpeg-turbo, PNG and the rest through stb_image), PNG writing (atomic) and small helpers
 // used by readers, the renderer's read-back and the image tests.
 
 #include "citylod/core/Result.h"
@@ -27,7 +27,8 @@ struct Image {
 Image makeImage(int width, int height, int channels, std::uint8_t fill = 0);
 
 // Decodes an encoded image held in memory; `what` names it in error messages (a path or "image 3").
-// desiredChannels 0 keeps the file's channel count.
+// desiredChannels 0 keeps the file's channel count. A JPEG larger than 2^28 pixels is refused
+// (Unsupported) before its pixels are allocated.
 Result<Image> decodeImage(std::span<const std::uint8_t> encoded, const std::string& what, int desiredChannels = 0);
 Result<Image> loadImage(const std::filesystem::path& path, int desiredChannels = 0);
 
