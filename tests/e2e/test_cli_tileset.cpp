@@ -159,15 +159,17 @@ TEST(CliTileset, RealtimeWithAFrameBudgetRaisesTheThresholdAndSaysSo) {
     // measure yet) at 3 per second of frames (each counted as at most 0.1 s) in ln s, and reaches the cap
     // of 2 (ln 2 = 0.69) after a quarter of a second of frames, well inside the 2 s played; the summary
     // line counts the raised frames. Without --realtime the budget is refused (it would time settling and
-    // image writing).
+    // image writing). Decode pacing rides along: its share reaches the streamer and the summary says it.
     const fs::path dir = makeTileset("cli-tileset-budget");
     const fs::path path = fs::path(testOutputDir()) / "cli-tileset-budget.json";
     ASSERT_EQ(runCitylod({"path", dir.string(), "--out", path.string()}, false).exitCode, 0);
     const fs::path log = fs::path(testOutputDir()) / "cli-tileset-budget.csv";
     auto r = runCitylod({"render", dir.string(), "--path", path.string(), "--realtime", "2", "--no-images", "--width", "96",
                          "--height", "64", "--frame-budget", "0.01", "--frame-budget-max-scale", "2", "--frame-log",
-                         log.string()});
+                         log.string(), "--decode-share", "0.5"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("decoding: the worker threads used "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; paced at 0.5 of a core (--decode-share)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("frame budget 0.01 ms: the threshold was raised on "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("at most 2.00x (tau 240 instead of 120)"), std::string::npos) << r.out;
     auto csv = readFileBytes(log);

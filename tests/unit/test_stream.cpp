@@ -14,6 +14,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -209,6 +210,95 @@ TEST(TileStreamer, StaleRequestsAreCancelledBeforeDecoding) {
     EXPECT_EQ(s.residency()[5], TileState::Resident);
     EXPECT_EQ(s.residency()[2], TileState::Unloaded);
     EXPECT_EQ(s.residency()[3], TileState::Unloaded);
+}
+
+namespace {
+// Spins until this thread has used `ms` of CPU (its own clock, so a busy machine lengthens only the wall
+// time), as a decoder of that cost would.
+void burnThreadCpu(double ms) {
+    const auto cpuNow = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+    };
+    const double start = cpuNow();
+    while (cpuNow() - start < ms) {
+    }
+}
+} // namespace
+
+// Decode pacing (StreamerOptions::decodeCoreShare = 0.25): twelve tiles of 4 ms CPU each on two workers.
+// Unpaced they would take about 24 ms of wall time (two cores busy). Paced, the first two start with no
+// debt; then each finished tile owes 4 ms, paid off at 0.25 ms per ms, so the other 40 ms of CPU need at
+// least 160 ms of wall time and the workers' average use stays near a quarter of a core. A slow or busy
+// machine can only lengthen the wall time.
+TEST(TileStreamer, DecodePacingHoldsTheWorkersToTheirShareOfACore) {
+    FakeUploader up;
+    StreamerOptions o;
+    o.workerThreads = 2;
+    o.decodeCoreShare = 0.25;
+    TileStreamer s(
+        12,
+        [](std::uint32_t n) -> Result<Scene> {
+            burnThreadCpu(4.0);
+            return fakeScene(n);
+        },
+        up, o);
+    std::vector<LoadRequest> all;
+    for (std::uint32_t n = 0; n < 12; ++n) all.push_back({n, LoadReason::Wanted, 1.0f, 1});
+    const auto start = std::chrono::steady_clock::now();
+    s.beginFrame();
+    s.request(all, {});
+    ASSERT_TRUE(drain(s, all));
+    const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double cpuMs = 1e3 * s.workerCpuSeconds();
+    EXPECT_EQ(up.live.size(), 12u);
+    EXPECT_GE(cpuMs, 48.0);
+    EXPECT_GE(wallMs, 150.0) << "the workers used " << cpuMs << " ms of CPU";
+    EXPECT_LT(cpuMs / wallMs, 0.4) << "the workers used " << cpuMs << " ms of CPU in " << wallMs << " ms";
+}
+
+// A worker waiting to pay off its debt stops at once with the streamer: one 4 ms tile at a share of 0.001
+// owes 4 s.
+TEST(TileStreamer, DecodePacingNeverHoldsUpShutdown) {
+    FakeUploader up;
+    StreamerOptions o;
+    o.workerThreads = 1;
+    o.decodeCoreShare = 0.001;
+    auto s = std::make_unique<TileStreamer>(
+        4,
+        [](std::uint32_t n) -> Result<Scene> {
+            burnThreadCpu(4.0);
+            return fakeScene(n);
+        },
+        up, o);
+    const std::vector<LoadRequest> two{{0, LoadReason::Wanted, 2.0f, 1}, {1, LoadReason::Wanted, 1.0f, 1}};
+    for (int i = 0; i < 2000 && s->residency()[0] != TileState::Resident; ++i) {
+        s->beginFrame();
+        s->request(two, {});
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_EQ(s->residency()[0], TileState::Resident);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    s->beginFrame();
+    EXPECT_EQ(s->residency()[1], TileState::Unloaded) << "node 1 should wait for the debt of node 0";
+    // Turning pacing off lets it through at once.
+    StreamerOptions off = o;
+    off.decodeCoreShare = 0.0;
+    s->setOptions(off);
+    ASSERT_TRUE(drain(*s, two));
+    EXPECT_EQ(s->residency()[1], TileState::Resident);
+    // And with a debt again, the destructor does not wait for it.
+    s->setOptions(o);
+    const std::vector<LoadRequest> more{{2, LoadReason::Wanted, 2.0f, 1}, {3, LoadReason::Wanted, 1.0f, 1}};
+    for (int i = 0; i < 2000 && s->residency()[2] != TileState::Resident; ++i) {
+        s->beginFrame();
+        s->request(more, {});
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    const auto start = std::chrono::steady_clock::now();
+    s.reset();
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
 }
 
 TEST(TileStreamer, UploadsRespectTheTimeBudget) {

@@ -43,6 +43,7 @@ Result<TilesetViewOptions> TilesetCliOptions::toViewOptions() const {
     v.stream.uploadBudgetMs = uploadBudgetMs;
     v.stream.byteBudget = static_cast<std::size_t>(memoryMiB * 1024.0 * 1024.0);
     v.stream.workerThreads = workers;
+    v.stream.decodeCoreShare = decodeShare;
     v.crossFadeFrames = crossFadeFrames;
     v.frameBudget.budgetMs = frameBudgetMs;
     v.frameBudget.maxScale = frameBudgetMaxScale;
@@ -71,6 +72,12 @@ void addTilesetOptions(CLI::App& app, TilesetCliOptions& o) {
     app.add_option("--memory", o.memoryMiB, "Tilesets: resident tile memory budget in MiB (LRU eviction above)")
         ->check(kPositive)->capture_default_str();
     app.add_option("--workers", o.workers, "Tilesets: decoding threads")->check(CLI::Range(1u, 64u))->capture_default_str();
+    app.add_option("--decode-share", o.decodeShare,
+                   "Tilesets: decode pacing: the share of one core the decoding threads may use together, on "
+                   "average (e.g. 0.25). While they have used more, no new tile starts decoding, so a burst of "
+                   "loads spreads over more frames instead of taking the cores from drawing at once; tiles "
+                   "arrive later. 0: decode as fast as the threads can")
+        ->check(CLI::Range(0.0, 64.0))->capture_default_str();
     app.add_option("--max-loads", o.maxLoads, "Tilesets: tile loads in flight at most")
         ->check(CLI::Range(1u, 1024u))->capture_default_str();
     app.add_option("--max-draw-level", o.maxDrawLevel, "Tilesets: draw nothing coarser than this level (0: leaves "

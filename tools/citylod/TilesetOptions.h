@@ -21,6 +21,7 @@ struct TilesetCliOptions {
     double uploadBudgetMs = 2.0;
     double memoryMiB = 512.0;
     unsigned workers = 2;
+    double decodeShare = 0.0;         // StreamerOptions::decodeCoreShare (0: no pacing)
     unsigned maxLoads = 8;
     unsigned maxDrawLevel = 65535;    // nodes above this level are always refined (LodOptions::maxDrawLevel)
     std::string occlusion = "on";     // on | off (TilesetViewOptions::occlusionCulling)

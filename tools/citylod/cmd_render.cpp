@@ -216,6 +216,24 @@ void printFrameBudget(const std::vector<double>& scales, const TilesetViewOption
                 share * double(halfAgain), highest, pixels ? "tau" : "SSE", threshold * highest, threshold);
 }
 
+// What decoding took from the cores along the path: the worker threads' CPU time, per frame and in all,
+// against the wall time played (on two cores it is time the frames did not get; --decode-share paces it).
+void printDecoding(const std::vector<double>& workerMsPerFrame, double wallSeconds, double coreShare) {
+    double total = 0.0, most = 0.0;
+    std::size_t busy = 0;
+    for (double ms : workerMsPerFrame) {
+        total += ms;
+        most = std::max(most, ms);
+        busy += ms > 0.0;
+    }
+    std::printf("decoding: the worker threads used %.1f s of CPU over %.1f s (%.1f %% of one core), during %zu of the "
+                "%zu frames, at most %.1f ms in one frame",
+                total / 1000.0, wallSeconds, wallSeconds > 0.0 ? 0.1 * total / wallSeconds : 0.0, busy,
+                workerMsPerFrame.size(), most);
+    if (coreShare > 0.0) std::printf("; paced at %g of a core (--decode-share)", coreShare);
+    std::printf("\n");
+}
+
 // Issue 7's pacing target, as the frame log would show it: frames after the warm-up over 3x the median.
 void printFramePacing(const FramePacing& p, double warmupSeconds) {
     if (p.framesAfterWarmup == 0) {
@@ -280,6 +298,7 @@ Result<void> runTileset(const RenderOptions& o) {
         if (ec) return makeError(ErrorCode::Io, outDir.string() + ": cannot create folder: " + ec.message());
         std::vector<double> wall, pathAt;  // per frame: time (ms) and where on the path (s)
         std::vector<double> thresholdScale;  // per frame: the frame budget's factor (1 without --frame-budget)
+        std::vector<double> workerMs;        // per frame: CPU time the decoding threads used during it
         wall.reserve(std::size_t(o.frames));
         // One CSV row per frame, flushed as it happens, so a long or stalled run can be watched live.
         std::FILE* log = nullptr;
@@ -333,6 +352,7 @@ Result<void> runTileset(const RenderOptions& o) {
             // Decoding on the worker threads during this frame: on a machine with as many cores as
             // llvmpipe has threads, it is CPU time the frame did not get (docs/benchmarks.md, session 10).
             const double workerCpuMs = 1000.0 * (v.streamer().workerCpuSeconds() - workerCpuBefore);
+            workerMs.push_back(workerCpuMs);
             // With images: the share of pixels that changed by more than 32 levels since the last frame,
             // which is where LoD switches pop (and what --cross-fade spreads over frames); -1 without.
             double changed = -1.0;
@@ -375,6 +395,7 @@ Result<void> runTileset(const RenderOptions& o) {
                     ws.median > 0 ? 1000.0 / ws.median : 0.0);
         printFramePacing(framePacing(wall, pathAt, o.warmup), o.warmup);
         if (v.options().frameBudget.budgetMs > 0.0) printFrameBudget(thresholdScale, v.options());
+        printDecoding(workerMs, msSince(playStart) / 1000.0, v.options().stream.decodeCoreShare);
         if (!o.noImages) std::printf("wrote %d frames to %s\n", framesDrawn, outDir.string().c_str());
         return {};
     }

@@ -18,6 +18,8 @@ TileStreamer::TileStreamer(std::size_t nodeCount, TileDecoder decoder, TileUploa
     : decoder_(std::move(decoder)), uploader_(&uploader), options_(options), residency_(nodeCount, TileState::Unloaded),
       bytes_(nodeCount, 0), lastUsed_(nodeCount, 0), drawnFrame_(nodeCount, 0), inFlight_(nodeCount, 0),
       queuedFlag_(nodeCount, 0), refreshFlag_(nodeCount, 0) {
+    decodeCoreShare_ = std::max(0.0, options_.decodeCoreShare);
+    decodeDebtAt_ = std::chrono::steady_clock::now();
     residentList_.reserve(nodeCount);
     evictScratch_.reserve(nodeCount);
     oldQueue_.reserve(nodeCount);
@@ -48,9 +50,51 @@ double TileStreamer::workerCpuSeconds() const {
 void TileStreamer::setOptions(const StreamerOptions& options) {
     options_.uploadBudgetMs = options.uploadBudgetMs;
     options_.byteBudget = options.byteBudget;
+    options_.decodeCoreShare = options.decodeCoreShare;
+    {
+        std::lock_guard lock(mutex_);
+        payOffDecodeDebtLocked();
+        decodeCoreShare_ = std::max(0.0, options.decodeCoreShare);
+        if (decodeCoreShare_ == 0.0) decodeDebtSeconds_ = 0.0;
+    }
+    wake_.notify_all();  // a worker waiting on the old share looks again
+}
+
+namespace {
+double threadCpuSeconds() {
+#if defined(__linux__)
+    timespec ts{};
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+#endif
+    return 0.0;
+}
+} // namespace
+
+void TileStreamer::payOffDecodeDebtLocked() {
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - decodeDebtAt_).count();
+    decodeDebtSeconds_ = std::max(0.0, decodeDebtSeconds_ - decodeCoreShare_ * elapsed);
+    decodeDebtAt_ = now;
+}
+
+bool TileStreamer::waitForDecodeAllowanceLocked(std::unique_lock<std::mutex>& lock, std::stop_token stop) {
+    for (;;) {
+        if (decodeCoreShare_ <= 0.0) return true;
+        payOffDecodeDebtLocked();
+        if (decodeDebtSeconds_ <= 0.0) return true;
+        const auto until = decodeDebtAt_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                               std::chrono::duration<double>(decodeDebtSeconds_ / decodeCoreShare_));
+        // Until the debt is paid off, the share changes (setOptions) or the streamer stops.
+        wake_.wait_until(lock, stop, until, [this, share = decodeCoreShare_] { return decodeCoreShare_ != share; });
+        if (stop.stop_requested()) return false;
+    }
 }
 
 void TileStreamer::workerLoop(std::stop_token stop) {
+#if defined(__linux__)
+    // Named so that top, perf and gdb tell the decoders from the render thread and llvmpipe's threads.
+    pthread_setname_np(pthread_self(), "citylod-decode");
+#endif
     for (;;) {
         std::uint32_t node = 0;
         bool refresh = false;
@@ -62,6 +106,8 @@ void TileStreamer::workerLoop(std::stop_token stop) {
                 return !queue_.empty() || !refreshQueue_.empty();
             };
             if (!wake_.wait(lock, stop, ready)) return;
+            if (!waitForDecodeAllowanceLocked(lock, stop)) return;
+            if (!ready()) continue;  // the queue was replaced while this worker waited
             if (!queue_.empty()) {
                 node = queue_.front();
                 queue_.pop_front();
@@ -78,14 +124,20 @@ void TileStreamer::workerLoop(std::stop_token stop) {
             }
             inFlight_[node] = 1;
         }
+        const double cpuBefore = threadCpuSeconds();
         Result<Scene> scene = decoder_(node);
         std::unique_ptr<PreparedTile> prepared;
         if (scene) {
             prepared = uploader_->prepare(node, *scene);
             if (prepared) scene = Scene{};  // its bytes now live in `prepared`
         }
+        const double cpu = threadCpuSeconds() - cpuBefore;
         {
             std::lock_guard lock(mutex_);
+            if (decodeCoreShare_ > 0.0) {
+                payOffDecodeDebtLocked();
+                decodeDebtSeconds_ += cpu;
+            }
             if (refresh) --refreshDecoding_;
             else --decoding_;
             done_.push_back(Decoded{node, std::move(scene), std::move(prepared), refresh});

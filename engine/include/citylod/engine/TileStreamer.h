@@ -28,6 +28,7 @@
 #include "citylod/core/Scene.h"
 #include "citylod/engine/LodSelector.h"
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -84,6 +85,14 @@ struct StreamerOptions {
     unsigned workerThreads = 2;
     double uploadBudgetMs = 2.0;                   // render-thread upload time per frame
     std::size_t byteBudget = std::size_t(512) << 20;  // resident bytes (GPU) before LRU eviction
+    // Decode pacing: the share of one core the workers may use together, on average (0: no limit). A
+    // worker that finishes a tile owes the CPU time it took; while the debt is positive (it is paid off at
+    // this share of wall time, and never saved up while idle) no worker starts the next tile. So a burst of
+    // loads spreads over more frames instead of taking the cores from the render thread at once: on a
+    // 2-core llvmpipe machine a frame grows by about a third of the decoding done during it, and more in
+    // the worst frames (docs/benchmarks.md, "Decode pacing"). The price is streaming throughput: at 0.25
+    // a 7 ms tile is followed by 28 ms in which no other tile starts.
+    double decodeCoreShare = 0.0;
 };
 
 struct StreamStats {
@@ -130,7 +139,7 @@ public:
     // The difference over a frame is what decoding took from the cores that frame (frame logs).
     double workerCpuSeconds() const;
 
-    void setOptions(const StreamerOptions& options);  // budgets only; the worker count is fixed
+    void setOptions(const StreamerOptions& options);  // budgets and pacing; the worker count is fixed
     const StreamerOptions& options() const { return options_; }
 
 private:
@@ -143,6 +152,10 @@ private:
     void uploadDecoded(Decoded& d);
     void countInFlightLocked();
     void workerLoop(std::stop_token stop);
+    // Decode pacing (StreamerOptions::decodeCoreShare), with mutex_ held: waits while the workers owe CPU
+    // time; false when the streamer stops meanwhile.
+    bool waitForDecodeAllowanceLocked(std::unique_lock<std::mutex>& lock, std::stop_token stop);
+    void payOffDecodeDebtLocked();
     void evict();
     void markStartedLocked();
 
@@ -176,6 +189,9 @@ private:
     std::deque<std::uint32_t> refreshQueue_;   // after queue_; entries whose refreshFlag_ is 0 were cancelled
     std::vector<std::uint8_t> refreshFlag_;    // 1 queued for refresh, 2 a worker refreshes it
     std::uint32_t refreshQueued_ = 0, refreshDecoding_ = 0;
+    double decodeCoreShare_ = 0.0;             // options_.decodeCoreShare, as the workers read it
+    double decodeDebtSeconds_ = 0.0;           // CPU time decoded beyond the share, as of decodeDebtAt_
+    std::chrono::steady_clock::time_point decodeDebtAt_{};
 
     std::vector<std::jthread> workers_;  // last member: started after everything above exists
 };
