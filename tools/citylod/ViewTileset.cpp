@@ -260,6 +260,15 @@ Result<void> viewTileset(const TilesetViewArgs& o) {
         if (options.frameBudget.budgetMs > 0.0)
             ImGui::Text("  threshold now %.2fx: %s %.0f", st.thresholdScale, metric == 0 ? "tau" : "SSE",
                         (metric == 0 ? tau : sse) * st.thresholdScale);
+        // Decode pacing (StreamerOptions::decodeCoreShare): on a machine with few cores, decoding bursts
+        // take the cores from drawing; a share spreads them over more frames.
+        float decodeShare = float(options.stream.decodeCoreShare);
+        if (ImGui::SliderFloat("decode share (cores, 0 off)", &decodeShare, 0.0f, 2.0f, "%.2f")) {
+            options.stream.decodeCoreShare = std::max(0.0f, decodeShare);
+            changed = true;
+        }
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("hold the decoding threads to this share of one core on average; tiles arrive later");
         int fadeFrames = int(options.crossFadeFrames);
         if (ImGui::SliderInt("cross-fade (frames)", &fadeFrames, 0, 30)) {
             options.crossFadeFrames = std::uint32_t(std::max(fadeFrames, 0));
